@@ -1,0 +1,1 @@
+"""SPH physics: each module holds numba kernels over arrays (never over objects, never MPI)."""

@@ -1,0 +1,1 @@
+"""Exact solutions and published experimental data the bundled cases are validated against."""

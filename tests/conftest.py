@@ -1,0 +1,62 @@
+"""Shared test helpers: running scripts and the CLI under mpirun with a deadlock timeout."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SCRIPTS = ROOT / "tests" / "mpi" / "scripts"
+
+# Every test process shares one numba cache, so each kernel compiles once per machine.
+os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".numba_cache"))
+# Open MPI as root and with more ranks than cores (CI: root, 2 cores, tests up to 4 ranks).
+os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+os.environ.setdefault("OMPI_MCA_rmaps_base_oversubscribe", "1")
+
+
+class MPIResult:
+    def __init__(self, returncode: int, stdout: str, stderr: str):
+        self.returncode, self.stdout, self.stderr = returncode, stdout, stderr
+
+    def __repr__(self) -> str:
+        return f"rc={self.returncode}\n--- stdout\n{self.stdout[-4000:]}\n--- stderr\n{self.stderr[-4000:]}"
+
+
+def run_mpi(nranks: int, args: list[str], timeout: float = 120, env: dict | None = None,
+            check: bool = True, cwd: str | os.PathLike | None = None) -> MPIResult:
+    """Run ``mpirun -n nranks python ARGS...``; a run past ``timeout`` fails the calling test
+    with its name and the command (a deadlock must fail fast, never hang CI)."""
+    cmd = ["mpirun", "-n", str(nranks), sys.executable, *map(str, args)]
+    full_env = dict(os.environ)
+    full_env.update(env or {})
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         env=full_env, cwd=cwd, start_new_session=True)
+    try:
+        out, err = p.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGKILL)
+        out, err = p.communicate()
+        test = os.environ.get("PYTEST_CURRENT_TEST", "?").split(" ")[0]
+        pytest.fail(f"{test}: `{' '.join(cmd)}` did not finish within {timeout:.0f} s "
+                    f"(deadlock or hang)\n{out[-3000:]}\n{err[-3000:]}", pytrace=False)
+    res = MPIResult(p.returncode, out, err)
+    if check and p.returncode != 0:
+        pytest.fail(f"`{' '.join(cmd)}` failed: {res!r}", pytrace=False)
+    return res
+
+
+def run_script(nranks: int, script: str, *args, **kw) -> MPIResult:
+    """Run one of tests/mpi/scripts/ on ``nranks`` ranks."""
+    return run_mpi(nranks, [SCRIPTS / script, *args], **kw)
+
+
+def run_cli(nranks: int, *args, **kw) -> MPIResult:
+    """``mpirun -n N sph-mpi ARGS...`` (through ``python -m sph_mpi``)."""
+    return run_mpi(nranks, ["-m", "sph_mpi", *args], **kw)

@@ -1,0 +1,44 @@
+"""Write a snapshot with uneven per-rank counts (rank 1 has none), then read it back.
+
+argv: MODE DIR [COUNTS]
+  write DIR 5,0,3   each rank writes counts[rank] rows of known data
+  read  DIR         each rank reads its balanced slab, checks it bitwise, reports coverage
+"""
+
+import sys
+
+import numpy as np
+from mpi4py import MPI
+
+from sph_mpi.io import read_snapshot, write_snapshot
+
+comm = MPI.COMM_WORLD
+mode, d = sys.argv[1], sys.argv[2]
+
+
+def expected(ids):
+    """The value every row must have, a function of its id alone (so any reader can check it)."""
+    pos = np.stack([np.sin(ids * 0.1), np.cos(ids * 0.37), ids * 1e-3], axis=1)
+    return pos, (ids % 7).astype(np.int8)
+
+
+if mode == "write":
+    counts = [int(c) for c in sys.argv[3].split(",")]
+    start = sum(counts[: comm.rank])
+    ids = np.arange(start, start + counts[comm.rank], dtype=np.int64)
+    pos, kind = expected(ids)
+    write_snapshot(comm, f"{d}/snap.h5", {"id": ids, "position": pos, "kind": kind},
+                   step=17, time=0.125, dim=3, attrs={"case": "name: demo\nx: [1, 2]\n"})
+elif mode == "read":
+    s = read_snapshot(f"{d}/snap.h5", comm=comm)
+    ids = s.fields["id"]
+    pos, kind = expected(ids)
+    assert np.array_equal(s.fields["position"], pos), "position differs"
+    assert np.array_equal(s.fields["kind"], kind), "kind differs"
+    assert s.step == 17 and s.time == 0.125 and s.dim == 3, s.attrs
+    assert s.attrs["case"] == "name: demo\nx: [1, 2]\n"
+    got = comm.gather(ids, root=0)
+    if comm.rank == 0:
+        allids = np.concatenate(got)
+        assert np.array_equal(allids, np.arange(s.total)), "slabs do not tile the file"
+        print(f"OK total={s.total} writer_ranks={s.attrs['ranks']}")
