@@ -1,0 +1,225 @@
+"""Neighbour search: a cell-linked list and a compressed neighbour list.
+
+Cells are cubes of side ``cell_size`` (at least the largest interaction radius) on a grid
+aligned to the *global* domain origin, so a particle falls in the same global cell on every
+rank. A rank bins its owned and ghost rows into the part of that grid they cover (plus one
+empty layer around it, so the 3^d stencil never leaves the grid), with a counting sort.
+
+Canonical order (DESIGN.md section 4): inside each cell the rows are sorted by global id, and
+the stencil is walked in one fixed order. Every neighbour list therefore lists a particle's
+neighbours in an order that depends on positions and ids only, never on which rank holds which
+particle or in which row: sums over it are bitwise identical on any number of ranks.
+
+The neighbour list is CSR: the neighbours of row i are ``nbr[start[i]:start[i + 1]]``; a row is
+its own first-or-later neighbour (r = 0), which the density sum needs and the gradient terms skip.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+class CellGrid:
+    """Rows binned into global cells: ``rows[cell_start[c]:cell_start[c + 1]]`` lie in local cell c."""
+
+    def __init__(self, origin, cell_size, x, ids):
+        self.dim = x.shape[1]
+        self.cell_size = float(cell_size)
+        self.origin = np.ascontiguousarray(origin, dtype=np.float64)
+        self.cell_of, self.cell_start, self.rows, self.shape = bin_rows(x, ids, self.origin, self.cell_size)
+        self.stencil = stencil_offsets(self.shape)
+
+
+@njit(cache=True)
+def _global_cells(x, origin, cell_size):
+    n, dim = x.shape
+    c = np.empty((n, dim), np.int64)
+    inv = 1.0 / cell_size
+    for i in range(n):
+        for d in range(dim):
+            c[i, d] = np.int64(np.floor((x[i, d] - origin[d]) * inv))
+    return c
+
+
+@njit(cache=True)
+def bin_rows(x, ids, origin, cell_size):
+    """Counting sort of all rows into local cells, then each cell sorted by global id.
+
+    Returns (cell_of (n,), cell_start (ncells + 1,), rows (n,), shape (dim,)).
+    """
+    n, dim = x.shape
+    gc = _global_cells(x, origin, cell_size)
+    lo = np.zeros(dim, np.int64)
+    hi = np.zeros(dim, np.int64)
+    for d in range(dim):
+        lo[d] = gc[0, d] if n > 0 else 0
+        hi[d] = lo[d]
+    for i in range(n):
+        for d in range(dim):
+            if gc[i, d] < lo[d]:
+                lo[d] = gc[i, d]
+            if gc[i, d] > hi[d]:
+                hi[d] = gc[i, d]
+    shape = np.empty(dim, np.int64)
+    ncells = 1
+    for d in range(dim):
+        shape[d] = hi[d] - lo[d] + 3  # one empty layer each side: the stencil never leaves the grid
+        ncells *= shape[d]
+    cell_of = np.empty(n, np.int64)
+    for i in range(n):
+        c = 0
+        for d in range(dim):
+            c = c * shape[d] + (gc[i, d] - lo[d] + 1)
+        cell_of[i] = c
+    start = np.zeros(ncells + 1, np.int64)
+    for i in range(n):
+        start[cell_of[i] + 1] += 1
+    for c in range(ncells):
+        start[c + 1] += start[c]
+    fill = start[:-1].copy()
+    rows = np.empty(n, np.int64)
+    for i in range(n):
+        c = cell_of[i]
+        rows[fill[c]] = i
+        fill[c] += 1
+    # Insertion sort by global id inside each cell (a few to a few tens of rows each).
+    for c in range(ncells):
+        for k in range(start[c] + 1, start[c + 1]):
+            r = rows[k]
+            key = ids[r]
+            m = k - 1
+            while m >= start[c] and ids[rows[m]] > key:
+                rows[m + 1] = rows[m]
+                m -= 1
+            rows[m + 1] = r
+    return cell_of, start, rows, shape
+
+
+@njit(cache=True)
+def stencil_offsets(shape):
+    """Linear offsets of the 3^d cells around a cell, in one fixed order on every rank.
+
+    Entry k has offsets (o_0, ..., o_{d-1}) = base-3 digits of k minus 1, last axis fastest:
+    lexicographic in the global cell offsets, whatever the local grid's shape.
+    """
+    dim = shape.shape[0]
+    n = 3**dim
+    out = np.empty(n, np.int64)
+    for k in range(n):
+        rem = k
+        off = 0
+        stride = 1
+        for d in range(dim - 1, -1, -1):
+            o = rem % 3 - 1
+            rem //= 3
+            off += o * stride
+            stride *= shape[d]
+        out[k] = off
+    return out
+
+
+@njit(cache=True)
+def _neighbours_fixed(x, n_query, cell_of, cell_start, rows, stencil, radius, cap):
+    dim = x.shape[1]
+    r2max = radius * radius
+    start = np.empty(n_query + 1, np.int64)
+    nbr = np.empty(cap, np.int32)
+    k = 0
+    start[0] = 0
+    for i in range(n_query):
+        ci = cell_of[i]
+        for s in range(stencil.shape[0]):
+            c = ci + stencil[s]
+            for jj in range(cell_start[c], cell_start[c + 1]):
+                j = rows[jj]
+                r2 = 0.0
+                for d in range(dim):
+                    dx = x[i, d] - x[j, d]
+                    r2 += dx * dx
+                if r2 < r2max:
+                    if k == cap:
+                        return start, nbr, -1  # too small: the caller retries with more room
+                    nbr[k] = j
+                    k += 1
+        start[i + 1] = k
+    return start, nbr, k
+
+
+@njit(cache=True)
+def _neighbours_variable(x, h, kappa, n_query, cell_of, cell_start, rows, stencil, cap):
+    """As _neighbours_fixed, with the symmetric radius kappa max(h_i, h_j) of each pair."""
+    dim = x.shape[1]
+    start = np.empty(n_query + 1, np.int64)
+    nbr = np.empty(cap, np.int32)
+    k = 0
+    start[0] = 0
+    for i in range(n_query):
+        ci = cell_of[i]
+        hi = h[i]
+        for s in range(stencil.shape[0]):
+            c = ci + stencil[s]
+            for jj in range(cell_start[c], cell_start[c + 1]):
+                j = rows[jj]
+                r2 = 0.0
+                for d in range(dim):
+                    dx = x[i, d] - x[j, d]
+                    r2 += dx * dx
+                hij = hi if hi > h[j] else h[j]
+                rad = kappa * hij
+                if r2 < rad * rad:
+                    if k == cap:
+                        return start, nbr, -1
+                    nbr[k] = j
+                    k += 1
+        start[i + 1] = k
+    return start, nbr, k
+
+
+class NeighbourList:
+    """CSR neighbours of the first ``n_query`` rows, in canonical order.
+
+    ``radius`` is a fixed interaction radius, or ``h`` (per row) with ``kappa`` gives the pair
+    radius kappa max(h_i, h_j). The buffer grows as needed and is kept for the next build.
+    """
+
+    def __init__(self):
+        self._cap = 0
+        self.start = np.zeros(1, np.int64)
+        self.nbr = np.zeros(0, np.int32)
+
+    def build(self, grid: CellGrid, x, n_query: int, radius: float | None = None, h=None, kappa=None):
+        cap = max(self._cap, 32 * max(n_query, 1))
+        while True:
+            if h is None:
+                start, nbr, k = _neighbours_fixed(x, n_query, grid.cell_of, grid.cell_start, grid.rows,
+                                                  grid.stencil, float(radius), cap)
+            else:
+                start, nbr, k = _neighbours_variable(x, h, float(kappa), n_query, grid.cell_of,
+                                                     grid.cell_start, grid.rows, grid.stencil, cap)
+            if k >= 0:
+                break
+            cap *= 2
+        self._cap = cap
+        self.start, self.nbr = start, nbr[:k]
+        return self
+
+    @property
+    def pairs(self) -> int:
+        return int(self.nbr.shape[0])
+
+
+def brute_force_neighbours(x, n_query, radius):
+    """Reference neighbour sets by checking every pair (tests only): list of sorted row arrays."""
+    out = []
+    for i in range(n_query):
+        r = np.sqrt(((x - x[i]) ** 2).sum(axis=1))
+        out.append(np.flatnonzero(r < radius))
+    return out
+
+
+@njit(cache=True)
+def cell_order(x, ids, n, origin, cell_size):
+    """Permutation of rows [0, n) sorting them by (cell, id): neighbours end up close in memory."""
+    cell_of, start, rows, shape = bin_rows(x[:n], ids[:n], origin, cell_size)
+    return rows

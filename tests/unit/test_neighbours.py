@@ -1,0 +1,82 @@
+"""Cell-linked list and neighbour list against brute force, and the canonical order."""
+
+import numpy as np
+import pytest
+
+from sph_mpi.neighbours import CellGrid, NeighbourList, brute_force_neighbours, cell_order
+
+
+@pytest.mark.parametrize("dim", [1, 2, 3])
+def test_same_sets_as_brute_force_with_ghost_rows(dim):
+    rng = np.random.default_rng(dim)
+    n, n_query = {1: 300, 2: 900, 3: 1500}[dim], {1: 200, 2: 600, 3: 1000}[dim]
+    x = rng.random((n, dim)) * 2.0 - 0.3  # some rows at negative coordinates: floor, not truncation
+    ids = rng.permutation(n).astype(np.int64)
+    radius = 0.17
+    grid = CellGrid(np.full(dim, -1.0), radius, x, ids)
+    nl = NeighbourList().build(grid, x, n_query, radius=radius)  # rows >= n_query act as ghosts
+    ref = brute_force_neighbours(x, n_query, radius)
+    for i in range(n_query):
+        got = nl.nbr[nl.start[i]:nl.start[i + 1]]
+        assert np.array_equal(np.sort(got), ref[i]), i
+
+
+def test_periodic_images_are_found_as_ghost_rows():
+    """A periodic image is a ghost row at a shifted position: it is found like any other row."""
+    L, radius = 1.0, 0.15
+    rng = np.random.default_rng(3)
+    owned = rng.random((400, 2)) * L
+    shifts = [np.array([sx, sy]) for sx in (-L, 0, L) for sy in (-L, 0, L) if (sx, sy) != (0, 0)]
+    images = np.concatenate([owned + s for s in shifts])
+    x = np.concatenate([owned, images])
+    ids = np.concatenate([np.arange(400)] * 9).astype(np.int64)
+    grid = CellGrid(np.zeros(2), radius, x, ids)
+    nl = NeighbourList().build(grid, x, 400, radius=radius)
+    for i in range(400):
+        got = np.sort(nl.nbr[nl.start[i]:nl.start[i + 1]])
+        d = owned - owned[i]
+        d -= L * np.round(d / L)  # minimum image
+        expect_ids = np.flatnonzero(np.linalg.norm(d, axis=1) < radius)
+        assert np.array_equal(np.sort(ids[got]), expect_ids), i
+
+
+def test_order_is_canonical_whatever_the_row_order():
+    """Neighbours come out in an order fixed by positions and ids alone (DESIGN section 4)."""
+    rng = np.random.default_rng(7)
+    x = rng.random((800, 2))
+    ids = np.arange(800, dtype=np.int64)
+    radius = 0.1
+    perm = rng.permutation(800)
+    lists = []
+    for order in (np.arange(800), perm):
+        xs, idss = x[order], ids[order]
+        nl = NeighbourList().build(CellGrid(np.zeros(2), radius, xs, idss), xs, 800, radius=radius)
+        by_id = {}
+        for i in range(800):
+            by_id[idss[i]] = idss[nl.nbr[nl.start[i]:nl.start[i + 1]]].tolist()
+        lists.append(by_id)
+    assert lists[0] == lists[1]
+
+
+def test_variable_radius_uses_the_larger_h_of_a_pair():
+    rng = np.random.default_rng(11)
+    x = rng.random((500, 3))
+    h = 0.03 + 0.05 * rng.random(500)
+    kappa = 2.0
+    grid = CellGrid(np.zeros(3), kappa * h.max(), x, np.arange(500, dtype=np.int64))
+    nl = NeighbourList().build(grid, x, 500, h=h, kappa=kappa)
+    for i in range(0, 500, 7):
+        r = np.linalg.norm(x - x[i], axis=1)
+        expect = np.flatnonzero(r < kappa * np.maximum(h, h[i]))
+        assert np.array_equal(np.sort(nl.nbr[nl.start[i]:nl.start[i + 1]]), expect)
+
+
+def test_cell_order_groups_rows_by_cell_then_id():
+    rng = np.random.default_rng(5)
+    x = rng.random((300, 2))
+    ids = rng.permutation(300).astype(np.int64)
+    order = cell_order(x, ids, 300, np.zeros(2), 0.25)
+    assert sorted(order.tolist()) == list(range(300))
+    cells = np.floor(x[order] / 0.25).astype(int)
+    key = [tuple(c) + (i,) for c, i in zip(cells, ids[order])]
+    assert key == sorted(key)
