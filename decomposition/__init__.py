@@ -1,0 +1,53 @@
+"""Domain decomposition, migration and halo exchange (imported as ``sph_mpi.decomposition``).
+
+Knows nothing about SPH: it moves rows of named numpy arrays between ranks by position and
+interaction radius.
+
+    domain = Domain(lo, hi, periodic)
+    dec = Decomposition(comm, domain)
+    dec.partition(x, weights)                 # collective: RCB boxes, one per rank
+    rows = dec.migrate(arrays, x_name)        # rows to the rank whose box holds them
+    plan = dec.halo_plan(x, n_owned, radius)  # who needs which rows as ghosts
+    plan.exchange(arrays, shifted=x_name)     # replayed for any fields, any number of times
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from mpi4py import MPI
+
+from .domain import Domain
+from .exchange import HaloPlan, migrate
+from .rcb import RCBTree
+
+__all__ = ["Decomposition", "Domain", "HaloPlan", "RCBTree", "migrate"]
+
+
+class Decomposition:
+    """The partition of a domain over a communicator, and the moves it implies."""
+
+    def __init__(self, comm, domain: Domain):
+        self.comm = comm
+        self.domain = domain
+        self.tree = RCBTree.single(domain) if comm.size == 1 else None
+
+    def partition(self, x: np.ndarray, weights: np.ndarray) -> None:
+        """Collective: (re)build the boxes so each rank holds an equal share of the weight."""
+        self.tree = RCBTree.build(self.comm, self.domain, x, weights)
+
+    def owners(self, x: np.ndarray) -> np.ndarray:
+        return self.tree.owner(x)
+
+    def migrate(self, arrays: dict[str, np.ndarray], position: str) -> dict[str, np.ndarray]:
+        """Collective: every row goes to the rank whose box holds ``arrays[position]``."""
+        return migrate(self.comm, self.owners(arrays[position]), arrays)
+
+    def halo_plan(self, x: np.ndarray, n_owned: int, radius: float) -> HaloPlan:
+        """Collective: the ghost plan for the current owned positions."""
+        return HaloPlan(self.comm, self.tree, self.domain, x, n_owned, radius)
+
+    def load_imbalance(self, local_load: float) -> float:
+        """max / mean of a per-rank load (collective)."""
+        loads = np.array(self.comm.allgather(float(local_load)))
+        mean = loads.mean()
+        return float(loads.max() / mean) if mean > 0 else 1.0

@@ -1,0 +1,35 @@
+name: hydrostatic_tank_2d
+description: >
+  Water at rest in a 2 m wide tank, depth H = 1 m, started from the EOS-consistent hydrostatic
+  density. Exact solution p = rho0 g (H - y); run to t sqrt(g/H) = 20.
+dim: 2
+length: 1.0          # H, the water depth (m)
+resolution: 20       # particles across the depth
+domain:
+  lo: [-0.3, -0.3]
+  hi: [2.3, 1.5]
+particles:
+  - type: fluid_block
+    lo: [0.0, 0.0]
+    hi: [2.0, 1.0]
+    hydrostatic: true
+  - type: walls
+    lo: [0.0, 0.0]
+    hi: [2.0, 1.2]
+    sides: [x-, x+, y-]
+physics:
+  kernel: wendland_c2
+  h_factor: 1.3
+  density: continuity
+  eos: {type: tait, rho0: 1000.0, c0: 31.32, gamma: 7.0}   # c0 = 10 sqrt(g H)
+  viscosity: {alpha: 0.1}
+  gravity: [0.0, -9.81]
+  walls: {slip: free_slip}
+  delta_sph: {delta: 0.1}
+time:
+  end: 6.386           # t sqrt(g/H) = 20
+  cfl: 0.25
+output:
+  every: 0.3193        # 20 snapshots
+reference:
+  type: hydrostatic

@@ -1,0 +1,161 @@
+"""Moving rows of named arrays between ranks: migration to owners, and halo (ghost) exchange.
+
+Both are buffer-based point-to-point messages on numpy arrays (never pickled objects): the
+counts go through one Alltoall, then each pair of ranks that has something to trade posts one
+Isend/Irecv per field.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from mpi4py import MPI
+from mpi4py.util.dtlib import from_numpy_dtype
+
+from .domain import Domain
+from .rcb import RCBTree
+
+_TAG_MIGRATE, _TAG_HALO = 11, 12
+
+
+def _mpi_type(a: np.ndarray):
+    return from_numpy_dtype(a.dtype)
+
+
+def _row_width(a: np.ndarray) -> int:
+    return int(np.prod(a.shape[1:], dtype=np.int64))
+
+
+def migrate(comm, dest: np.ndarray, arrays: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Send row i of every array to rank ``dest[i]``; returns this rank's new rows.
+
+    Rows that stay keep their order and come first, then the received rows by source rank.
+    Collective: every rank calls it with the same field names.
+    """
+    me, P = comm.rank, comm.size
+    n = len(dest)
+    stay = dest == me
+    if P == 1:
+        return {k: a[:n][stay] for k, a in arrays.items()} if not stay.all() else {k: a[:n] for k, a in arrays.items()}
+    leave = np.flatnonzero(~stay)
+    order = leave[np.argsort(dest[leave], kind="stable")]
+    send_counts = np.bincount(dest[leave], minlength=P).astype(np.int64)
+    recv_counts = np.empty(P, np.int64)
+    comm.Alltoall(send_counts, recv_counts)
+    send_off = np.concatenate([[0], np.cumsum(send_counts)])
+    recv_off = np.concatenate([[0], np.cumsum(recv_counts)])
+    n_keep = int(stay.sum())
+    out = {}
+    reqs = []
+    packed = {}
+    for k, a in arrays.items():
+        a = a[:n]
+        new = np.empty((n_keep + int(recv_off[-1]),) + a.shape[1:], dtype=a.dtype)
+        new[:n_keep] = a[stay]
+        out[k] = new
+        packed[k] = np.ascontiguousarray(a[order])
+        t, w = _mpi_type(a), _row_width(a)
+        for r in range(P):
+            if recv_counts[r]:
+                buf = new[n_keep + recv_off[r]: n_keep + recv_off[r + 1]]
+                reqs.append(comm.Irecv([buf, int(recv_counts[r]) * w, t], source=r, tag=_TAG_MIGRATE))
+        for r in range(P):
+            if send_counts[r]:
+                buf = packed[k][send_off[r]:send_off[r + 1]]
+                reqs.append(comm.Isend([buf, int(send_counts[r]) * w, t], dest=r, tag=_TAG_MIGRATE))
+    MPI.Request.Waitall(reqs)
+    return out
+
+
+class HaloPlan:
+    """Who gets which of this rank's rows as ghosts, with which periodic shift.
+
+    Built once after each migration from the owned positions, then replayed for any list of
+    fields as often as needed (:meth:`exchange`). Ghost rows land after the owned rows:
+    ``[n_owned, n_owned + n_ghost)``: first this rank's own periodic images, then the rows
+    received from each peer in rank order.
+
+    A row is sent to rank r (with shift s) when its shifted position lies within ``radius`` of
+    r's box, in every axis. That is a superset of what r's particles can reach, so every
+    neighbour within ``radius`` of an owned particle is present as an owned or ghost row.
+    """
+
+    def __init__(self, comm, tree: RCBTree, domain: Domain, x: np.ndarray, n_owned: int, radius: float):
+        self.comm = comm
+        me, P, dim = comm.rank, comm.size, domain.dim
+        self.n_owned = n_owned
+        x = x[:n_owned]
+        shifts = np.vstack([np.zeros((1, dim)), domain.image_shifts()])
+        mybox = tree.boxes[me]
+        send_rows, send_shift, send_rank = [], [], []
+        for r in range(P):
+            lo, hi = tree.boxes[r][0] - radius, tree.boxes[r][1] + radius
+            for s in shifts:
+                if r == me and not s.any():
+                    continue
+                # Only shifts that can bring my box next to r's box.
+                if np.any(mybox[0] + s >= hi) or np.any(mybox[1] + s <= lo):
+                    continue
+                xs = x + s
+                rows = np.flatnonzero(np.all((xs > lo) & (xs < hi), axis=1))
+                if rows.size:
+                    send_rows.append(rows)
+                    send_shift.append(np.broadcast_to(s, (rows.size, dim)))
+                    send_rank.append(np.full(rows.size, r, np.int64))
+        if send_rows:
+            rows, shift, rank = np.concatenate(send_rows), np.concatenate(send_shift), np.concatenate(send_rank)
+        else:
+            rows, shift, rank = np.zeros(0, np.int64), np.zeros((0, dim)), np.zeros(0, np.int64)
+        self_sel = rank == me
+        self.self_rows, self.self_shift = rows[self_sel], np.ascontiguousarray(shift[self_sel])
+        order = np.argsort(rank[~self_sel], kind="stable")
+        self.send_rows = rows[~self_sel][order]
+        self.send_shift = np.ascontiguousarray(shift[~self_sel][order])
+        self.send_counts = np.bincount(rank[~self_sel], minlength=P).astype(np.int64)
+        self.recv_counts = np.empty(P, np.int64)
+        if P > 1:
+            comm.Alltoall(self.send_counts, self.recv_counts)
+        else:
+            self.recv_counts[:] = 0
+        self.send_off = np.concatenate([[0], np.cumsum(self.send_counts)])
+        self.recv_off = np.concatenate([[0], np.cumsum(self.recv_counts)]) + len(self.self_rows)
+        self.n_ghost = int(len(self.self_rows) + self.recv_counts.sum())
+        self.peers = [r for r in range(P) if self.send_counts[r] or self.recv_counts[r]]
+
+    @property
+    def n_sent(self) -> int:
+        return int(len(self.send_rows))
+
+    def exchange(self, arrays: dict[str, np.ndarray], shifted: str | None = None) -> None:
+        """Fill the ghost rows of every array from their owners (in place).
+
+        Each array must have room for ``n_owned + n_ghost`` rows; the one named ``shifted``
+        (the positions) gets each row's periodic shift added on the way.
+        """
+        n0 = self.n_owned
+        reqs, keep = [], []
+        P = self.comm.size
+        for k, a in arrays.items():
+            ns = len(self.self_rows)
+            if ns:
+                a[n0:n0 + ns] = a[self.self_rows]
+                if k == shifted:
+                    a[n0:n0 + ns] += self.self_shift
+            if P == 1 or not self.peers:
+                continue
+            t, w = _mpi_type(a), _row_width(a)
+            for r in self.peers:
+                c = int(self.recv_counts[r])
+                if c:
+                    buf = a[n0 + self.recv_off[r]: n0 + self.recv_off[r] + c]
+                    reqs.append(self.comm.Irecv([buf, c * w, t], source=r, tag=_TAG_HALO))
+            packed = a[self.send_rows]
+            if k == shifted:
+                packed += self.send_shift
+            keep.append(packed)
+            for r in self.peers:
+                c = int(self.send_counts[r])
+                if c:
+                    buf = packed[self.send_off[r]:self.send_off[r + 1]]
+                    reqs.append(self.comm.Isend([buf, c * w, t], dest=r, tag=_TAG_HALO))
+        if reqs:
+            MPI.Request.Waitall(reqs)

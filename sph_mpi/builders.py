@@ -1,0 +1,162 @@
+"""Initial-condition builders: the named entries of a case's ``particles`` list.
+
+A builder enumerates candidate lattice points by a flat index; ``points(start, stop)`` returns
+the points it keeps among candidates [start, stop). Each rank builds one contiguous slab of
+every builder, so no rank ever holds the whole initial state, and global ids follow from an
+exclusive scan of the kept counts: the id of a particle is its position in the builder-by-
+builder, lattice-order sequence, whatever the number of ranks.
+
+Lattices put particles at cell centres, lo + (i + 1/2) dx, so blocks and walls built on the
+same dx tile without gaps or overlaps. Each particle's mass is rho dx^d.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .fields import FLUID, WALL
+
+
+class Builder:
+    kind = FLUID
+
+    def size(self) -> int:
+        """Number of candidate points."""
+        raise NotImplementedError
+
+    def points(self, start: int, stop: int) -> dict[str, np.ndarray]:
+        """The kept points among candidates [start, stop): x, v, rho (and p where known)."""
+        raise NotImplementedError
+
+
+def _counts(lo, hi, dx):
+    return np.maximum(1, np.rint((np.asarray(hi) - np.asarray(lo)) / dx).astype(np.int64))
+
+
+def _lattice(lo, counts, dx, start, stop):
+    idx = np.arange(start, stop, dtype=np.int64)
+    ijk = np.stack(np.unravel_index(idx, tuple(counts)), axis=1) if len(counts) else idx[:, None]
+    return np.asarray(lo, dtype=np.float64) + (ijk + 0.5) * dx
+
+
+class FluidBlock(Builder):
+    """Fluid filling the box [lo, hi], at rest or with a uniform velocity; optionally hydrostatic."""
+
+    def __init__(self, spec, dx, physics):
+        self.lo, self.hi, self.dx = np.array(spec["lo"]), np.array(spec["hi"]), dx
+        self.counts = _counts(self.lo, self.hi, dx)
+        self.v = np.array(spec["velocity"] if spec["velocity"] is not None else np.zeros(len(self.lo)))
+        self.hydrostatic = spec["hydrostatic"]
+        self.physics = physics
+
+    def size(self):
+        return int(np.prod(self.counts))
+
+    def points(self, start, stop):
+        x = _lattice(self.lo, self.counts, self.dx, start, stop)
+        eos = self.physics["eos"]
+        p = np.zeros(len(x))
+        if self.hydrostatic:
+            g = np.asarray(self.physics["gravity"])
+            # the free surface is the block's face that gravity points away from
+            surface = np.where(g < 0, self.hi, self.lo)
+            p = eos["rho0"] * ((x - surface) * g).sum(axis=1)
+        rho = density_for_pressure(p, eos)
+        return {"x": x, "v": np.broadcast_to(self.v, x.shape).copy(), "rho": rho, "p": p + eos["background_pressure"]}
+
+
+def density_for_pressure(p, eos):
+    """rho from the EOS for a (gauge) pressure p: the state a block starts in."""
+    rho0, c0 = eos["rho0"], eos["c0"]
+    if eos["type"] == "linear":
+        return rho0 + p / c0**2
+    B = rho0 * c0**2 / eos["gamma"]
+    return rho0 * np.maximum(1.0 + p / B, 1e-6) ** (1.0 / eos["gamma"])
+
+
+class Walls(Builder):
+    """Dummy particles in ``layers`` rows outside the chosen faces of the box [lo, hi]."""
+
+    kind = WALL
+
+    def __init__(self, spec, dx, physics, layers_default):
+        dim = len(spec["lo"])
+        self.dx = dx
+        self.lo, self.hi = np.array(spec["lo"], float), np.array(spec["hi"], float)
+        sides = spec["sides"] or [f"{a}{s}" for a in "xyz"[:dim] for s in "-+"]
+        layers = spec["layers"] or layers_default
+        self.outer_lo, self.outer_hi = self.lo.copy(), self.hi.copy()
+        for d, ax in enumerate("xyz"[:dim]):
+            if f"{ax}-" in sides:
+                self.outer_lo[d] -= layers * dx
+            if f"{ax}+" in sides:
+                self.outer_hi[d] += layers * dx
+        self.counts = _counts(self.outer_lo, self.outer_hi, dx)
+        self.rho0 = physics["eos"]["rho0"]
+        self.pb = physics["eos"]["background_pressure"]
+
+    def size(self):
+        return int(np.prod(self.counts))
+
+    def points(self, start, stop):
+        x = _lattice(self.outer_lo, self.counts, self.dx, start, stop)
+        outside = np.any((x < self.lo) | (x > self.hi), axis=1)
+        x = x[outside]
+        return {"x": x, "v": np.zeros_like(x), "rho": np.full(len(x), self.rho0),
+                "p": np.full(len(x), self.pb)}
+
+
+class TaylorGreen(Builder):
+    """The 2D Taylor-Green vortex on the periodic domain, with the exact initial pressure."""
+
+    def __init__(self, spec, dx, physics, domain):
+        self.lo, self.hi = np.array(domain["lo"], float), np.array(domain["hi"], float)
+        self.dx = dx
+        self.counts = _counts(self.lo, self.hi, dx)
+        self.U = spec["velocity"]
+        self.perturbation, self.seed = spec["perturbation"], spec["seed"]
+        self.physics = physics
+
+    def size(self):
+        return int(np.prod(self.counts))
+
+    def points(self, start, stop):
+        x = _lattice(self.lo, self.counts, self.dx, start, stop)
+        if self.perturbation:
+            # one random draw per candidate index: the same displacement whichever rank builds it
+            rng = np.random.default_rng(self.seed)
+            jitter = rng.uniform(-0.5, 0.5, size=(self.size(), 2))[start:stop]
+            x = x + self.perturbation * self.dx * jitter
+        L = self.hi - self.lo
+        xi = (x - self.lo) / L
+        U = self.U
+        v = np.stack([-U * np.cos(2 * np.pi * xi[:, 0]) * np.sin(2 * np.pi * xi[:, 1]),
+                      U * np.sin(2 * np.pi * xi[:, 0]) * np.cos(2 * np.pi * xi[:, 1])], axis=1)
+        eos = self.physics["eos"]
+        p = -eos["rho0"] * U**2 / 4 * (np.cos(4 * np.pi * xi[:, 0]) + np.cos(4 * np.pi * xi[:, 1]))
+        # The density that carries the exact pressure through the EOS (used under the continuity
+        # equation; under summation the density is recomputed from the positions).
+        return {"x": x, "v": v, "rho": density_for_pressure(p, eos), "p": p + eos["background_pressure"]}
+
+
+def make_builders(case: dict) -> list[Builder]:
+    from .kernels import get_kernel
+
+    dx = case["length"] / case["resolution"]
+    physics = case["physics"]
+    k = get_kernel(physics["kernel"], case["dim"])
+    layers = int(math.ceil(k.kappa * physics["h_factor"] - 1e-9))
+    out = []
+    for spec in case["particles"]:
+        t = spec["type"]
+        if t == "fluid_block":
+            out.append(FluidBlock(spec, dx, physics))
+        elif t == "walls":
+            out.append(Walls(spec, dx, physics, layers))
+        elif t == "taylor_green":
+            out.append(TaylorGreen(spec, dx, physics, case["domain"]))
+        else:  # pragma: no cover - the schema admits only the types above
+            raise AssertionError(t)
+    return out

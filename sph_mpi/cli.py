@@ -1,0 +1,151 @@
+"""The ``sph-mpi`` command.
+
+    mpirun -n N sph-mpi CASE [--output DIR] [--steps N] [--set KEY=VALUE]... [--check]
+
+CASE is a YAML file or the name of a bundled case (``sph-mpi --list`` shows them). Exit status:
+0 done, 1 internal or I/O error, 2 bad case or command line (one line on stderr naming the
+key), 3 stopped by the instability watchdog.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .errors import EXIT_CASE, CaseError, install_mpi_excepthook
+
+SUBCOMMANDS = {}
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with a one-line error and exit status 2."""
+
+    def error(self, message):
+        print(f"sph-mpi: error: {message} (see sph-mpi --help)", file=sys.stderr)
+        sys.exit(EXIT_CASE)
+
+
+def run_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="sph-mpi", description="Run an SPH case (under mpirun for several ranks).")
+    p.add_argument("case", nargs="?", help="case file (YAML) or name of a bundled case")
+    p.add_argument("--output", "-o", metavar="DIR", help="output folder (default runs/CASE_NAME)")
+    p.add_argument("--steps", type=int, metavar="N", help="run N steps from where the run starts, then stop")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a case key, e.g. --set resolution=40 --set physics.viscosity.alpha=0.05")
+    p.add_argument("--check", action="store_true",
+                   help="validate the case and print the stages and fields the run would use; run nothing")
+    p.add_argument("--threads", type=int, default=1, metavar="T",
+                   help="numba threads per rank (default 1: one rank per core)")
+    p.add_argument("--list", action="store_true", help="list the bundled cases")
+    p.add_argument("--quiet", "-q", action="store_true", help="no progress lines")
+    return p
+
+
+def _comm():
+    from mpi4py import MPI
+
+    return MPI.COMM_WORLD
+
+
+def _say(comm, *lines, file=None):
+    if comm.rank == 0:
+        print(*lines, sep="\n", file=file or sys.stdout, flush=True)
+
+
+def describe(case: dict, scheme) -> list[str]:
+    """What ``--check`` prints: the resolved setup, the stages in order and the fields."""
+    from .fields import FIELDS, WALL
+
+    counts = {"fluid": 0, "wall": 0}
+    for b in scheme.builders:
+        n = len(b.points(0, b.size())["x"])
+        counts["wall" if b.kind == WALL else "fluid"] += n
+    lines = [f"case {case['name']}: {case['dim']}D, resolution {case['resolution']} "
+             f"(dx = {scheme.dx:.4g} m), h = {scheme.h:.4g} m, kernel {scheme.kernel.name}, "
+             f"support {scheme.radius:.4g} m",
+             f"particles: {counts['fluid']} fluid, {counts['wall']} wall",
+             "stages, in order:"]
+    lines += [f"  {i + 1:2d}. {s}" for i, s in enumerate(scheme.describe())]
+    lines.append("fields (conserved = migrated and checkpointed):")
+    for f in scheme.fields:
+        role = "conserved" if f in scheme.conserved else "derived"
+        lines.append(f"  {f:6s} {FIELDS[f].dataset:22s} {FIELDS[f].unit:10s} {role}")
+    t = case["time"]
+    lines.append(f"time: to t = {t['end']:g} s, " + (f"fixed dt {t['dt']:g} s" if t["dt"] else f"adaptive dt, CFL {t['cfl']:g}"))
+    return lines
+
+
+def run_main(argv) -> int:
+    args = run_parser().parse_args(argv)
+    comm = _comm()
+    from .log import setup_logging
+
+    setup_logging(comm.rank, comm.size)
+    if args.list:
+        from sph_mpi.cases import bundled_cases
+
+        _say(comm, *[f"{name:24s} {path}" for name, path in bundled_cases().items()])
+        return 0
+    if not args.case:
+        print("sph-mpi: error: no case given (a YAML file or a bundled case name; see sph-mpi --list)",
+              file=sys.stderr)
+        return EXIT_CASE
+    import numba
+
+    if args.threads < 1:
+        raise CaseError(f"--threads must be >= 1, not {args.threads}")
+    numba.set_num_threads(min(args.threads, numba.config.NUMBA_NUM_THREADS))
+    if args.steps is not None and args.steps < 0:
+        raise CaseError(f"--steps must be >= 0, not {args.steps}")
+
+    from .case import load_case
+    from .driver import Simulation
+    from .scheme import build_scheme
+
+    case = load_case(args.case, args.set)
+    if args.check:
+        _say(comm, *describe(case, build_scheme(case)))
+        return 0
+    output = args.output or f"runs/{case['name']}"
+    sim = Simulation(case, comm, output)
+    if args.quiet:
+        import logging
+
+        logging.getLogger("sph_mpi").setLevel(logging.WARNING)
+    sim.initialise()
+    s = sim.run(args.steps)
+    _say(comm, summary_paragraph(s, output))
+    return 0
+
+
+def summary_paragraph(s: dict, output: str) -> str:
+    rate = s["particle_steps_per_second"]
+    rate_txt = f"{rate:.3g} particle-steps/s" if rate else "no steps timed"
+    bal = (f" Load imbalance {s['load_imbalance']:.3f} (max/mean), {s['rebalances']} partition(s); "
+           f"ghosts {100 * s['ghost_fraction']:.1f}% of particles." if s["ranks"] > 1 else "")
+    return (f"{s['case']}: {s['status']}, {s['steps_this_run']} steps to t = {s['time']:.5g} s in "
+            f"{s['wall_seconds']:.1f} s on {s['ranks']} rank(s) ({s['particles']} particles: "
+            f"{s['fluid_particles']} fluid, {s['wall_particles']} wall; {rate_txt}).{bal} "
+            f"{len(s['snapshots'])} snapshot(s) and summary.json in {output}.")
+
+
+def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    install_mpi_excepthook()
+    try:
+        if argv and argv[0] in SUBCOMMANDS:
+            return SUBCOMMANDS[argv[0]](argv[1:])
+        return run_main(argv)
+    except CaseError as exc:
+        # Every rank validated the same case and reached the same verdict: rank 0 says it once.
+        if _comm().rank == 0:
+            print(f"sph-mpi: case error: {exc}", file=sys.stderr, flush=True)
+        return EXIT_CASE
+    except FileNotFoundError as exc:
+        if _comm().rank == 0:
+            print(f"sph-mpi: error: {exc}", file=sys.stderr, flush=True)
+        return 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,327 @@
+"""The driver: runs a scheme's stages on N ranks and inserts every exchange.
+
+Physics never calls MPI; the driver is the one place where the scheme (``sph_mpi.scheme``),
+the decomposition (``sph_mpi.decomposition``) and the snapshot writer (``sph_mpi.io``) meet.
+
+One step (DESIGN.md section 3):
+
+    kick(dt/2) -> drift(dt) -> wrap periodic -> [rebalance] -> migrate -> halo plan -> halo
+    -> cell list -> neighbour list -> stages, with the halo refreshes the scheme planned
+    -> kick(dt/2) -> dt for the next step (one Allreduce MIN, which also carries the max load)
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+from mpi4py import MPI
+
+from .case import dump_case
+from .decomposition import Decomposition, Domain
+from .fields import FIELDS, FLUID, WALL, ParticleState
+from .integrator import drift, kick_scalar, kick_vector, max_speed_and_acceleration, stable_dt
+from .io import slab, write_snapshot
+from .log import get_logger
+from .neighbours import CellGrid, NeighbourList, cell_order
+from .scheme import StepData, build_scheme
+
+log = get_logger("driver")
+
+REORDER_EVERY = 25  # steps between re-sorting owned rows by cell (locality only: results do not depend on it)
+
+
+class Simulation:
+    """One run of one case on a communicator."""
+
+    def __init__(self, case: dict, comm=None, output_dir: str | os.PathLike | None = None):
+        self.comm = comm if comm is not None else MPI.COMM_WORLD
+        self.case = case
+        self.scheme = build_scheme(case)
+        d = case["domain"]
+        self.domain = Domain(d["lo"], d["hi"], d["periodic"])
+        self.domain.check_radius(self.scheme.radius)
+        self.dec = Decomposition(self.comm, self.domain)
+        self.state = ParticleState(case["dim"], self.scheme.fields, self.scheme.conserved)
+        self.nl = NeighbourList()
+        self.output_dir = Path(output_dir) if output_dir is not None else None
+        self.t = 0.0
+        self.step = 0
+        self.dt = 0.0
+        self.timers: dict[str, float] = defaultdict(float)
+        self.counts = {"fluid": 0, "wall": 0}
+        self.rebalances = 0
+        self.imbalance = 1.0
+        self.max_imbalance_after_rebalance = 1.0
+        self.ghost_fraction = 0.0
+        self.dt_limits: dict[str, int] = defaultdict(int)
+        self.snapshots: list[str] = []
+        self._total_weight = 0.0
+        par = case["parallel"]
+        self.rebalance_threshold = par["rebalance_threshold"]
+        self.wall_weight = par["wall_weight"]
+        self.output_fields = self._output_fields()
+
+    # ------------------------------------------------------------------ set-up
+    def _output_fields(self) -> list[str]:
+        asked = self.case["output"]["fields"]
+        default = self.scheme.output_fields
+        if asked is None:
+            return default
+        by_dataset = {FIELDS[f].dataset: f for f in self.scheme.fields}
+        out = []
+        from .errors import CaseError
+
+        for name in asked:
+            f = by_dataset.get(name, name if name in self.scheme.fields else None)
+            if f is None:
+                raise CaseError(f"output.fields: this scene has no field {name!r} "
+                                f"(it has {', '.join(FIELDS[f].dataset for f in self.scheme.fields)})")
+            out.append(f)
+        return list(dict.fromkeys(["id"] + out))
+
+    def _weights(self, kind: np.ndarray) -> np.ndarray:
+        return np.where(kind == WALL, self.wall_weight, 1.0)
+
+    def _initial_rows(self) -> dict[str, np.ndarray]:
+        """This rank's slab of every builder, with ids from an exclusive scan of kept counts."""
+        comm, sch = self.comm, self.scheme
+        parts = []
+        id_base = 0
+        for b in sch.builders:
+            start, stop = slab(b.size(), comm.rank, comm.size)
+            pts = b.points(start, stop)
+            n = len(pts["x"])
+            offset = comm.exscan(n) if comm.size > 1 else 0
+            offset = offset or 0
+            total = comm.allreduce(n) if comm.size > 1 else n
+            pts["id"] = id_base + offset + np.arange(n, dtype=np.int64)
+            pts["kind"] = np.full(n, b.kind, np.int8)
+            parts.append(pts)
+            id_base += total
+            self.counts["wall" if b.kind == WALL else "fluid"] += total
+        dim = self.case["dim"]
+
+        def cat(f):
+            return np.concatenate([p[f] for p in parts])
+
+        rho = cat("rho")
+        rows = {"id": cat("id"), "kind": cat("kind"), "x": cat("x"), "v": cat("v"),
+                "m": rho * sch.dx**dim, "a": np.zeros((len(rho), dim))}
+        if "rho" in sch.conserved:  # integrated (continuity); under summation it is recomputed
+            rows["rho"] = rho
+        if "drho" in sch.conserved:
+            rows["drho"] = np.zeros(len(rho))
+        return rows
+
+    def initialise(self) -> None:
+        """Build the initial particles, partition them, and evaluate the rates at t = 0."""
+        t0 = time.perf_counter()
+        rows = self._initial_rows()
+        self._total_weight = float(self.counts["fluid"] + self.wall_weight * self.counts["wall"])
+        if self.comm.size > 1:
+            self.dec.partition(rows["x"], self._weights(rows["kind"]))
+            self.rebalances += 1
+        rows = self.dec.migrate(rows, "x")
+        self.state.set_owned(rows)
+        self._exchange(reorder=True)
+        self._run_stages(0.0)
+        self.dt = self._next_dt()
+        self.timers["setup"] += time.perf_counter() - t0
+        if self.output_dir is not None:
+            self._prepare_output()
+            self.write_snapshot()
+
+    # ------------------------------------------------------------------ stepping
+    def _exchange(self, reorder: bool = False) -> None:
+        """Migrate, [reorder], halo plan and exchange, cell list, neighbour list."""
+        st, sch, tm = self.state, self.scheme, self.timers
+        t0 = time.perf_counter()
+        x = st.owned("x")
+        self.domain.wrap(x)
+        if self.comm.size > 1 and self.imbalance > self.rebalance_threshold:
+            self.dec.partition(x, self._weights(st.owned("kind")))
+            self.rebalances += 1
+            self._after_rebalance = True
+        rows = self.dec.migrate(st.conserved_owned(), "x")
+        st.set_owned(rows)
+        t1 = time.perf_counter()
+        tm["migrate"] += t1 - t0
+        if reorder or self.step % REORDER_EVERY == 0:
+            order = cell_order(st.owned("x"), st.owned("id"), st.n_owned, self.domain.lo, sch.radius)
+            st.permute_owned(order)
+        plan = self.dec.halo_plan(st.owned("x"), st.n_owned, sch.radius)
+        st.set_ghost_count(plan.n_ghost)
+        plan.exchange(st.capacity_arrays(sch.halo_fields), shifted="x")
+        self.halo = plan
+        t2 = time.perf_counter()
+        tm["halo"] += t2 - t1
+        grid = CellGrid(self.domain.lo, sch.radius, st["x"], st["id"])
+        self.nl.build(grid, st["x"], st.n_owned, radius=sch.radius)
+        tm["neighbours"] += time.perf_counter() - t2
+
+    def _run_stages(self, dt: float) -> None:
+        st, tm = self.state, self.timers
+        for item in self.scheme.program:
+            t0 = time.perf_counter()
+            if item[0] == "halo":
+                self.halo.exchange(st.capacity_arrays(item[1]), shifted="x")
+                tm["halo"] += time.perf_counter() - t0
+                continue
+            stage, on_ghosts = item[1], item[2]
+            stage.run(StepData(st, self.nl, st.n_total if on_ghosts else st.n_owned, dt, self.t))
+            tm[stage.name] += time.perf_counter() - t0
+
+    def _next_dt(self) -> float:
+        """Global dt (and the max load, in the same Allreduce)."""
+        st, sch = self.state, self.scheme
+        n = st.n_owned
+        vmax, amax = max_speed_and_acceleration(st["v"], st["a"], st["kind"], n)
+        limits = stable_dt(sch.h, sch.c0, vmax, amax, sch.nu, sch.cfl)
+        local_dt = min(limits.values()) if sch.dt_fixed is None else sch.dt_fixed
+        load = float(self._weights(st.owned("kind")).sum())
+        buf = np.array([local_dt, -load])
+        if self.comm.size > 1:
+            self.comm.Allreduce(MPI.IN_PLACE, buf, op=MPI.MIN)
+        dt, max_load = float(buf[0]), -float(buf[1])
+        self.imbalance = max_load / (self._total_weight / self.comm.size) if self._total_weight else 1.0
+        if getattr(self, "_after_rebalance", False):
+            self.max_imbalance_after_rebalance = max(self.max_imbalance_after_rebalance, self.imbalance)
+            self._after_rebalance = False
+        if sch.dt_fixed is None:
+            self.dt_limits[min(limits, key=limits.get)] += 1
+        return dt
+
+    def advance(self, dt: float) -> None:
+        """One kick-drift-kick step of length dt."""
+        st, sch, tm = self.state, self.scheme, self.timers
+        t0 = time.perf_counter()
+        n = st.n_owned
+        kind = st["kind"]
+        for q, rate in sch.kicks:
+            (kick_vector if st[q].ndim == 2 else kick_scalar)(st[q], st[rate], kind, n, 0.5 * dt)
+        drift(st["x"], st["v"], kind, n, dt)
+        tm["integrate"] += time.perf_counter() - t0
+        self.step += 1
+        self.t += dt
+        self._exchange()
+        self._run_stages(dt)
+        t1 = time.perf_counter()
+        n = st.n_owned
+        kind = st["kind"]
+        for q, rate in sch.closes:
+            (kick_vector if st[q].ndim == 2 else kick_scalar)(st[q], st[rate], kind, n, 0.5 * dt)
+        tm["integrate"] += time.perf_counter() - t1
+        t2 = time.perf_counter()
+        self.dt = self._next_dt()
+        tm["dt"] += time.perf_counter() - t2
+        self.ghost_fraction = st.n_ghost / max(st.n_owned, 1)
+
+    # ------------------------------------------------------------------ the run
+    def run(self, max_steps: int | None = None) -> dict:
+        """Step to the case's end time (or ``max_steps`` more steps); returns the summary.
+
+        Call :meth:`initialise` first.
+        """
+        t_end = self.case["time"]["end"]
+        out = self.case["output"]
+        start_step, t_start = self.step, time.perf_counter()
+        next_out = self._next_output_time()
+        last_report = t_start
+        stop_step = None if max_steps is None else self.step + max_steps
+        while self.t < t_end * (1 - 1e-12) and (stop_step is None or self.step < stop_step):
+            dt = min(self.dt, t_end - self.t) if self.scheme.dt_fixed is None else self.dt
+            self.advance(dt)
+            write = False
+            if out["every_steps"] is not None:
+                write = self.step % out["every_steps"] == 0
+            elif out["every"] is not None and self.t >= next_out * (1 - 1e-12):
+                write = True
+                next_out = self._next_output_time()
+            if write and self.output_dir is not None:
+                self.write_snapshot()
+            now = time.perf_counter()
+            if now - last_report > 5.0:
+                last_report = now
+                self._progress(start_step, t_start, t_end, stop_step)
+        stepping = time.perf_counter() - t_start
+        self.timers["stepping"] += stepping
+        if self.output_dir is not None and (not self.snapshots or not self.snapshots[-1].endswith(f"{self.step:06d}.h5")):
+            self.write_snapshot()
+        return self.summary(self.step - start_step, stepping)
+
+    def _next_output_time(self) -> float:
+        every = self.case["output"]["every"]
+        if every is None:
+            return math.inf
+        return (math.floor(self.t / every * (1 + 1e-12)) + 1) * every
+
+    def _progress(self, start_step, t_start, t_end, stop_step):
+        elapsed = time.perf_counter() - t_start
+        done = self.step - start_step
+        rate = done / elapsed if elapsed > 0 else 0.0
+        if stop_step is not None:
+            eta = (stop_step - self.step) / rate if rate else math.inf
+        else:
+            eta = (t_end - self.t) / self.dt / rate if rate and self.dt else math.inf
+        log.info(f"step {self.step:7d}  t = {self.t:.5g} s  dt = {self.dt:.3e} s  "
+                 f"{rate:.0f} steps/s  ETA {eta:.0f} s")
+
+    # ------------------------------------------------------------------ output
+    def _prepare_output(self) -> None:
+        if self.comm.rank == 0:
+            self.output_dir.mkdir(parents=True, exist_ok=True)
+            (self.output_dir / "case.yaml").write_text(dump_case(self.case))
+        self.comm.Barrier()
+
+    def snapshot_fields(self) -> dict[str, np.ndarray]:
+        return {FIELDS[f].dataset: self.state.owned(f) for f in self.output_fields}
+
+    def write_snapshot(self) -> str:
+        t0 = time.perf_counter()
+        path = self.output_dir / f"snapshot_{self.step:06d}.h5"
+        write_snapshot(self.comm, path, self.snapshot_fields(), step=self.step, time=self.t,
+                       dim=self.case["dim"], attrs={"case": dump_case(self.case)})
+        self.snapshots.append(str(path))
+        self.timers["output"] += time.perf_counter() - t0
+        return str(path)
+
+    def summary(self, steps: int, stepping_seconds: float, status: str = "completed") -> dict:
+        n = self.counts["fluid"] + self.counts["wall"]
+        timers = {k: self.comm.allreduce(v, op=MPI.MAX) if self.comm.size > 1 else v
+                  for k, v in sorted(self.timers.items())}
+        ghosts = self.comm.allreduce(self.state.n_ghost) if self.comm.size > 1 else self.state.n_ghost
+        s = {
+            "case": self.case["name"],
+            "status": status,
+            "steps": self.step,
+            "steps_this_run": steps,
+            "time": self.t,
+            "wall_seconds": timers.get("setup", 0.0) + stepping_seconds,
+            "stepping_seconds": stepping_seconds,
+            "particles": n,
+            "fluid_particles": self.counts["fluid"],
+            "wall_particles": self.counts["wall"],
+            "ranks": self.comm.size,
+            "particle_steps_per_second": n * steps / stepping_seconds if stepping_seconds > 0 else None,
+            "fluid_particle_steps_per_second": self.counts["fluid"] * steps / stepping_seconds
+            if stepping_seconds > 0 else None,
+            "resolution": self.case["resolution"],
+            "dx": self.scheme.dx,
+            "h": self.scheme.h,
+            "load_imbalance": self.imbalance,
+            "load_imbalance_after_rebalance": self.max_imbalance_after_rebalance,
+            "rebalances": self.rebalances,
+            "ghost_fraction": ghosts / max(n, 1),
+            "dt_limited_by": dict(self.dt_limits),
+            "stage_seconds": timers,
+            "snapshots": [os.path.basename(p) for p in self.snapshots],
+        }
+        if self.output_dir is not None and self.comm.rank == 0:
+            (self.output_dir / "summary.json").write_text(json.dumps(s, indent=2) + "\n")
+        return s

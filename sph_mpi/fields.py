@@ -1,0 +1,140 @@
+"""The particle state: one contiguous numpy array per field, owned rows first, ghosts after.
+
+Every field a run can have is registered here with its dtype, components, unit and snapshot
+name. A run allocates only the fields its stages use. Its role is set by the scheme: a
+*conserved* field moves with its particle on migration and goes into checkpoints; a *derived*
+field is scratch, recomputed every step, never migrated (DESIGN.md section 2).
+
+Rows [0, n_owned) are this rank's particles; rows [n_owned, n_owned + n_ghost) are copies of
+neighbours' particles (and periodic images). Kernels write owned rows only and read all rows.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+FLUID, WALL = 0, 1
+
+
+@dataclass(frozen=True)
+class Field:
+    name: str        # name in the code and in stage declarations
+    dataset: str     # name in snapshot files
+    dtype: str
+    vector: bool     # dim components if True, else one
+    unit: str
+    doc: str
+
+
+_REGISTRY = [
+    Field("id", "id", "i8", False, "1", "global particle id, assigned once at creation"),
+    Field("kind", "kind", "i1", False, "1", "0 fluid, 1 wall (dummy particle)"),
+    Field("x", "position", "f8", True, "m", "position"),
+    Field("v", "velocity", "f8", True, "m/s", "velocity"),
+    Field("m", "mass", "f8", False, "kg", "mass (per unit length^(3-d) below 3D)"),
+    Field("rho", "density", "f8", False, "kg/m^d", "density"),
+    Field("p", "pressure", "f8", False, "Pa", "pressure"),
+    Field("a", "acceleration", "f8", True, "m/s^2", "acceleration dv/dt"),
+    Field("drho", "density_rate", "f8", False, "kg/m^d/s", "continuity equation d rho / dt"),
+    Field("vw", "wall_velocity", "f8", True, "m/s", "wall velocity seen by the viscous terms (Adami 2012)"),
+    Field("vt", "transport_velocity", "f8", True, "m/s", "transport velocity (Adami 2013)"),
+    Field("at", "transport_acceleration", "f8", True, "m/s^2", "background-pressure acceleration (Adami 2013)"),
+    Field("u", "internal_energy", "f8", False, "J/kg", "specific internal energy"),
+    Field("du", "internal_energy_rate", "f8", False, "J/kg/s", "du/dt"),
+    Field("h", "smoothing_length", "f8", False, "m", "smoothing length"),
+    Field("omega", "grad_h_term", "f8", False, "1", "grad-h correction Omega (Springel & Hernquist 2002)"),
+    Field("cs", "sound_speed", "f8", False, "m/s", "local sound speed"),
+    Field("alpha", "viscosity_alpha", "f8", False, "1", "artificial viscosity coefficient (switch)"),
+    Field("divv", "velocity_divergence", "f8", False, "1/s", "velocity divergence"),
+    Field("curlv", "velocity_curl", "f8", False, "1/s", "velocity curl magnitude"),
+    Field("vsig", "signal_velocity", "f8", False, "m/s", "largest signal velocity among neighbours"),
+    Field("dr", "shift", "f8", True, "m", "particle shifting displacement of the last step"),
+]
+FIELDS: dict[str, Field] = {f.name: f for f in _REGISTRY}
+
+
+def field(name: str) -> Field:
+    try:
+        return FIELDS[name]
+    except KeyError:
+        raise KeyError(f"no field {name!r} is registered (known: {', '.join(FIELDS)})") from None
+
+
+class ParticleState:
+    """Arrays of the fields a run uses, grown in place (capacity doubles) as rows are added."""
+
+    def __init__(self, dim: int, names, conserved):
+        self.dim = dim
+        self.names = list(dict.fromkeys(names))
+        for n in self.names:
+            field(n)
+        self.conserved = [n for n in self.names if n in set(conserved)]
+        self.n_owned = 0
+        self.n_ghost = 0
+        self._cap = 0
+        self._arrays: dict[str, np.ndarray] = {}
+        self._allocate(16)
+
+    def _shape(self, name, rows):
+        return (rows, self.dim) if FIELDS[name].vector else (rows,)
+
+    def _allocate(self, cap: int) -> None:
+        new = {}
+        for n in self.names:
+            a = np.zeros(self._shape(n, cap), dtype=FIELDS[n].dtype)
+            if n in self._arrays:
+                keep = self.n_owned + self.n_ghost
+                a[:keep] = self._arrays[n][:keep]
+            new[n] = a
+        self._arrays, self._cap = new, cap
+
+    def reserve(self, rows: int) -> None:
+        if rows > self._cap:
+            self._allocate(max(rows, 2 * self._cap))
+
+    @property
+    def n_total(self) -> int:
+        return self.n_owned + self.n_ghost
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        """Owned and ghost rows of a field."""
+        return self._arrays[name][: self.n_total]
+
+    def owned(self, name: str) -> np.ndarray:
+        return self._arrays[name][: self.n_owned]
+
+    def capacity_arrays(self, names) -> dict[str, np.ndarray]:
+        """Full-capacity arrays (for the halo exchange to fill ghost rows in place)."""
+        return {n: self._arrays[n] for n in names}
+
+    def set_owned(self, rows: dict[str, np.ndarray]) -> None:
+        """Replace the owned rows with the given conserved fields; ghosts are dropped."""
+        missing = set(self.conserved) - set(rows)
+        if missing:
+            raise KeyError(f"set_owned needs every conserved field; missing {sorted(missing)}")
+        n = len(next(iter(rows.values()))) if rows else 0
+        self.n_ghost = 0
+        self.n_owned = 0
+        self.reserve(n)
+        for k, a in rows.items():
+            self._arrays[k][:n] = a
+        self.n_owned = n
+
+    def set_ghost_count(self, n_ghost: int) -> None:
+        self.reserve(self.n_owned + n_ghost)
+        self.n_ghost = n_ghost
+
+    def permute_owned(self, order: np.ndarray) -> None:
+        """Reorder the owned rows of every conserved field (for memory locality)."""
+        n = self.n_owned
+        for k in self.conserved:
+            a = self._arrays[k]
+            a[:n] = a[:n][order]
+
+    def conserved_owned(self) -> dict[str, np.ndarray]:
+        return {k: self.owned(k) for k in self.conserved}
+
+    def nbytes(self) -> int:
+        return sum(a.nbytes for a in self._arrays.values())

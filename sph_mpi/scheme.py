@@ -1,0 +1,284 @@
+"""A scheme: the ordered stages of one time step, built from a case.
+
+A stage is a small object around one numba kernel. It declares the fields it ``reads`` on its
+own rows, the fields it ``gathers`` from neighbour rows (ghosts must hold current values), and
+the fields it ``writes`` (owned rows). From these declarations alone :func:`plan_exchanges`
+derives where the driver must refresh ghosts, and which per-row stages can simply run on the
+ghost rows as well (their inputs being current there) instead of costing an exchange.
+
+Stages a case does not ask for are never constructed, so their kernels are never compiled and
+their fields never allocated ("compute only what the scene needs").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .builders import make_builders
+from .fields import WALL
+from .integrator import kick_scalar
+from .kernels import get_kernel
+from .physics import wcsph
+
+EOS_CODES = {"linear": wcsph.EOS_LINEAR, "tait": wcsph.EOS_TAIT}
+
+
+@dataclass
+class StepData:
+    """What a stage sees: the state, the neighbour list of the owned rows, and the step."""
+
+    state: object
+    nl: object
+    n: int          # rows to compute: n_owned, or n_total for a per-row stage run on ghosts too
+    dt: float
+    t: float
+
+
+class Stage:
+    name = "stage"
+    reads: tuple = ()
+    gathers: tuple = ()
+    writes: tuple = ()
+    per_row = False  # a pure per-row map: may run on ghost rows when its reads are current there
+
+    def describe(self) -> str:
+        return self.name
+
+    def run(self, s: StepData) -> None:  # pragma: no cover - every stage overrides it
+        raise NotImplementedError
+
+
+class _KernelStage(Stage):
+    def __init__(self, kernel, h):
+        self.k, self.h = kernel, float(h)
+
+    @property
+    def kargs(self):
+        return (self.k.code, self.k.dim, self.k.sigma, self.h)
+
+
+class DensitySummation(_KernelStage):
+    name = "density_summation"
+    reads = ("kind",)
+    gathers = ("x", "m")
+    writes = ("rho",)
+
+    def run(self, s):
+        st = s.state
+        wcsph.density_summation(st["x"], st["m"], st["kind"], s.nl.start, s.nl.nbr, *self.kargs, s.n, st["rho"])
+
+
+class Continuity(_KernelStage):
+    name = "continuity"
+    reads = ("kind",)
+    gathers = ("x", "v", "m", "rho", "kind")
+    writes = ("drho",)
+
+    def __init__(self, kernel, h, eos, gravity, delta=0.0, hydrostatic=True):
+        super().__init__(kernel, h)
+        self.delta = float(delta)
+        self.c0, self.rho0, self.gamma = eos["c0"], eos["rho0"], eos["gamma"]
+        self.eos = EOS_CODES[eos["type"]]
+        self.g = np.asarray(gravity, float) if hydrostatic else np.zeros(len(gravity))
+
+    def describe(self):
+        return f"continuity + delta-SPH (delta {self.delta:g})" if self.delta else "continuity"
+
+    def run(self, s):
+        st = s.state
+        wcsph.continuity(st["x"], st["v"], st["m"], st["rho"], st["kind"], s.nl.start, s.nl.nbr, *self.kargs,
+                         s.n, self.delta, self.c0, self.rho0, self.eos, self.gamma, self.g, st["drho"])
+
+
+class CloseDensity(Stage):
+    """rho += drho dt/2: the second half-kick of the density, before the EOS needs it."""
+
+    name = "close_density"
+    reads = ("rho", "drho", "kind")
+    writes = ("rho",)
+
+    def run(self, s):
+        st = s.state
+        kick_scalar(st["rho"], st["drho"], st["kind"], s.n, 0.5 * s.dt)
+
+
+class EquationOfState(Stage):
+    name = "equation_of_state"
+    reads = ("rho", "kind")
+    writes = ("p",)
+    per_row = True
+
+    def __init__(self, eos):
+        self.code = EOS_CODES[eos["type"]]
+        self.rho0, self.c0, self.gamma, self.pb = eos["rho0"], eos["c0"], eos["gamma"], eos["background_pressure"]
+        self.label = "linear" if self.code == wcsph.EOS_LINEAR else f"Tait, gamma {self.gamma:g}"
+
+    def describe(self):
+        return f"equation_of_state ({self.label}, c0 {self.c0:g} m/s)"
+
+    def run(self, s):
+        st = s.state
+        wcsph.equation_of_state(st["rho"], st["kind"], s.n, self.code, self.rho0, self.c0, self.gamma, self.pb, st["p"])
+
+
+class WallState(_KernelStage):
+    name = "wall_state"
+    reads = ("kind",)
+    gathers = ("x", "v", "rho", "p", "kind")
+    writes = ("p", "rho", "vw")
+
+    def __init__(self, kernel, h, eos, gravity, no_slip):
+        super().__init__(kernel, h)
+        self.code = EOS_CODES[eos["type"]]
+        self.rho0, self.c0, self.gamma, self.pb = eos["rho0"], eos["c0"], eos["gamma"], eos["background_pressure"]
+        self.g = np.asarray(gravity, float)
+        self.no_slip = bool(no_slip)
+
+    def describe(self):
+        return f"wall_state (Adami 2012, {'no-slip' if self.no_slip else 'free-slip'})"
+
+    def run(self, s):
+        st = s.state
+        wcsph.wall_state(st["x"], st["v"], st["rho"], st["p"], st["kind"], s.nl.start, s.nl.nbr, *self.kargs,
+                         s.n, self.g, self.code, self.rho0, self.c0, self.gamma, self.pb, self.no_slip, st["vw"])
+
+
+class Momentum(_KernelStage):
+    name = "momentum"
+    reads = ("kind",)
+    writes = ("a",)
+
+    def __init__(self, kernel, h, c0, alpha, beta, nu, gravity, walls, no_slip):
+        super().__init__(kernel, h)
+        self.c0, self.alpha, self.beta, self.nu = float(c0), float(alpha), float(beta), float(nu)
+        self.g = np.asarray(gravity, float)
+        self.walls, self.wall_viscous = walls, bool(walls and no_slip)
+        self.gathers = ("x", "v", "m", "rho", "p", "kind") + (("vw",) if walls else ())
+
+    def describe(self):
+        parts = ["pressure"]
+        if self.alpha or self.beta:
+            parts.append(f"artificial viscosity (alpha {self.alpha:g}, beta {self.beta:g})")
+        if self.nu:
+            parts.append(f"laminar viscosity (nu {self.nu:g} m^2/s)")
+        if np.any(self.g):
+            parts.append(f"body force {self.g.tolist()} m/s^2")
+        return "momentum: " + ", ".join(parts)
+
+    def run(self, s):
+        st = s.state
+        vw = st["vw"] if self.walls else st["v"]  # no walls: the kernel never reads it
+        wcsph.momentum(st["x"], st["v"], vw, st["m"], st["rho"], st["p"], st["kind"], s.nl.start, s.nl.nbr,
+                       *self.kargs, s.n, self.alpha, self.beta, self.c0, self.nu, self.wall_viscous, self.g, st["a"])
+
+
+@dataclass
+class Scheme:
+    """The stages of a case and everything the driver needs to step them."""
+
+    dim: int
+    kernel: object
+    h: float
+    dx: float
+    radius: float                   # interaction radius kappa h: halo width and cell size
+    c0: float
+    nu: float
+    cfl: float
+    dt_fixed: float | None
+    fields: list[str]               # allocated fields
+    conserved: list[str]            # migrated and checkpointed
+    kicks: list[tuple[str, str]]    # (quantity, rate) kicked by dt/2 before the drift
+    closes: list[tuple[str, str]]   # (quantity, rate) kicked by dt/2 after the stages
+    stages: list[Stage]
+    has_walls: bool
+    builders: list = field(default_factory=list)
+    halo_fields: list[str] = field(default_factory=list)   # sent at the exchange point
+    program: list = field(default_factory=list)            # ("halo", fields) | ("stage", Stage, on_ghosts)
+    output_fields: list[str] = field(default_factory=list)
+
+    def describe(self) -> list[str]:
+        lines = [f"kick: {', '.join(q for q, _ in self.kicks)} += dt/2 rate", "drift: x += v dt",
+                 f"exchange: migrate, halo of {', '.join(self.halo_fields)}, cell list, neighbour list"]
+        for item in self.program:
+            if item[0] == "halo":
+                lines.append(f"halo refresh: {', '.join(item[1])}")
+            else:
+                lines.append(item[1].describe() + (" [owned and ghost rows]" if item[2] else ""))
+        lines.append(f"kick: {', '.join(q for q, _ in self.closes)} += dt/2 rate")
+        lines.append("dt = min(CFL, viscous, force limits) over all ranks" if self.dt_fixed is None
+                     else f"dt = {self.dt_fixed:g} s (fixed)")
+        return lines
+
+
+def plan_exchanges(stages: list[Stage], always: tuple = ("x", "id", "kind")):
+    """From the stages' declarations: the fields the exchange point must send, and the program.
+
+    A field is current on ghost rows from the exchange point until a stage writes it (stages
+    write owned rows only). Before a stage that gathers a stale field, a refresh is inserted;
+    a per-row stage whose reads are all current on ghosts runs on ghost rows too, so its
+    outputs stay current without an exchange.
+    """
+    written, initial = set(), list(always)
+    for st in stages:
+        wanted = st.gathers + (st.reads if st.per_row else ())
+        for f in wanted:
+            if f not in written and f not in initial:
+                initial.append(f)
+        written |= set(st.writes)
+    fresh = set(initial)
+    program = []
+    for st in stages:
+        stale = [f for f in st.gathers if f not in fresh]
+        if stale:
+            program.append(("halo", stale))
+            fresh |= set(stale)
+        on_ghosts = st.per_row and all(f in fresh for f in st.reads)
+        program.append(("stage", st, on_ghosts))
+        if on_ghosts:
+            fresh |= set(st.writes)
+        else:
+            fresh -= set(st.writes)
+    return initial, program
+
+
+def build_scheme(case: dict) -> Scheme:
+    """The stages a case asks for, in the order of a weakly compressible step."""
+    dim, ph = case["dim"], case["physics"]
+    dx = case["length"] / case["resolution"]
+    kernel = get_kernel(ph["kernel"], dim)
+    h = ph["h_factor"] * dx
+    eos, visc = ph["eos"], ph["viscosity"]
+    gravity = ph["gravity"]
+    builders = make_builders(case)
+    has_walls = any(b.kind == WALL for b in builders)
+    no_slip = ph["walls"]["slip"] == "no_slip"
+
+    stages: list[Stage] = []
+    conserved = ["id", "kind", "x", "v", "m", "a"]
+    kicks, closes = [("v", "a")], [("v", "a")]
+    fields = ["id", "kind", "x", "v", "m", "rho", "p", "a"]
+    if ph["density"] == "summation":
+        stages.append(DensitySummation(kernel, h))
+    else:
+        delta = ph["delta_sph"] if "delta_sph" in ph else None
+        stages.append(Continuity(kernel, h, eos, gravity, delta["delta"] if delta else 0.0,
+                                 delta["hydrostatic_correction"] if delta else True))
+        stages.append(CloseDensity())
+        conserved += ["rho", "drho"]
+        fields += ["drho"]
+        kicks.insert(1, ("rho", "drho"))
+    stages.append(EquationOfState(eos))
+    if has_walls:
+        stages.append(WallState(kernel, h, eos, gravity, no_slip))
+        fields.append("vw")
+    stages.append(Momentum(kernel, h, eos["c0"], visc["alpha"], visc["beta"], visc["nu"], gravity,
+                           has_walls, no_slip))
+    scheme = Scheme(dim=dim, kernel=kernel, h=h, dx=dx, radius=kernel.support(h), c0=eos["c0"],
+                    nu=visc["nu"], cfl=case["time"]["cfl"], dt_fixed=case["time"]["dt"], fields=fields,
+                    conserved=conserved, kicks=kicks, closes=closes, stages=stages, has_walls=has_walls,
+                    builders=builders)
+    scheme.halo_fields, scheme.program = plan_exchanges(stages)
+    scheme.output_fields = [f for f in ("id", "kind", "x", "v", "rho", "p", "m") if f in fields]
+    return scheme
