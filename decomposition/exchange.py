@@ -86,6 +86,10 @@ class HaloPlan:
         x = x[:n_owned]
         shifts = np.vstack([np.zeros((1, dim)), domain.image_shifts()])
         mybox = tree.boxes[me]
+        # Boxes do not overlap, so only rows within `radius` of this box's faces can lie within
+        # `radius` of another box (or of a periodic image of this one): test just that band.
+        band = np.flatnonzero(np.any((x < mybox[0] + radius) | (x > mybox[1] - radius), axis=1))
+        xb = x[band]
         send_rows, send_shift, send_rank = [], [], []
         for r in range(P):
             lo, hi = tree.boxes[r][0] - radius, tree.boxes[r][1] + radius
@@ -95,8 +99,8 @@ class HaloPlan:
                 # Only shifts that can bring my box next to r's box.
                 if np.any(mybox[0] + s >= hi) or np.any(mybox[1] + s <= lo):
                     continue
-                xs = x + s
-                rows = np.flatnonzero(np.all((xs > lo) & (xs < hi), axis=1))
+                xs = xb + s
+                rows = band[np.all((xs > lo) & (xs < hi), axis=1)]
                 if rows.size:
                     send_rows.append(rows)
                     send_shift.append(np.broadcast_to(s, (rows.size, dim)))

@@ -17,7 +17,8 @@ A case has these sections (SI units throughout; lengths in m, densities in kg/m^
 Every error names its key path and, for an unknown key, the closest valid one:
 ``case error: physics.viscosity.alpah: unknown key (did you mean 'alpha'?)``.
 Optional sections switch stages on by their presence (``physics.delta_sph``, ...): a case that
-does not name one does not build, compile or run it.
+does not name one does not build, compile or run it; ``--set physics.delta_sph=null`` switches
+one off.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from __future__ import annotations
 import copy
 import difflib
 import math
+import re
 from pathlib import Path
 from typing import Any
 
@@ -139,6 +141,15 @@ PHYSICS = Section({
         "hydrostatic_correction": Spec("bool", True, "Fourtakas et al. (2019) correction under gravity"),
     }, "delta-SPH density diffusion (Molteni & Colagrossi 2009); needs density: continuity",
         optional=True),
+    "transport_velocity": Section({
+        "background_pressure": Spec("float", doc="p_b of the transport velocity (Pa); Adami 2013 use "
+                                    "rho0 c0^2", check=positive),
+        "subtract_average_pressure": Spec("bool", False, "subtract each particle's neighbour-average "
+                                          "pressure in the pressure force (Basa, Quinlan & Lastiwka 2009)"),
+    }, "transport-velocity formulation (Adami, Hu & Adams 2013). With density: summation the "
+       "pressure follows the number density (their scheme); with density: continuity it follows an "
+       "integrated density, so it can start from a given pressure field (as EDAC does), while the "
+       "volumes still come from the number density", optional=True),
 }, "the physics of the scheme")
 
 TIME = Section({
@@ -270,7 +281,7 @@ def _validate(schema, data, path: str, dim: int | None):
     for k, sub in schema.keys.items():
         p = f"{path}.{k}" if path else k
         if isinstance(sub, Section) and sub.optional:
-            if k in data:
+            if data.get(k) is not None:  # absent or null: the feature is off
                 out[k] = _validate(sub, data[k], p, dim)
             continue
         if isinstance(sub, Spec) and k not in data:
@@ -359,6 +370,9 @@ def _no_duplicates(loader, node, deep=False):
 
 
 _SafeLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _no_duplicates)
+# YAML 1.1 reads 1e-4 (no dot) as a string; a case file means a number.
+_SafeLoader.add_implicit_resolver("tag:yaml.org,2002:float", re.compile(
+    r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"), list("-+0123456789"))
 
 
 def parse_yaml(text: str, source: str = "case"):

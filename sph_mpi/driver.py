@@ -29,6 +29,7 @@ from .integrator import drift, kick_scalar, kick_vector, max_speed_and_accelerat
 from .io import slab, write_snapshot
 from .log import get_logger
 from .neighbours import CellGrid, NeighbourList, cell_order
+from .physics.tvf import transport_velocity
 from .scheme import StepData, build_scheme
 
 log = get_logger("driver")
@@ -111,12 +112,12 @@ class Simulation:
             return np.concatenate([p[f] for p in parts])
 
         rho = cat("rho")
-        rows = {"id": cat("id"), "kind": cat("kind"), "x": cat("x"), "v": cat("v"),
-                "m": rho * sch.dx**dim, "a": np.zeros((len(rho), dim))}
+        rows = {"id": cat("id"), "kind": cat("kind"), "x": cat("x"), "v": cat("v"), "m": rho * sch.dx**dim}
         if "rho" in sch.conserved:  # integrated (continuity); under summation it is recomputed
             rows["rho"] = rho
-        if "drho" in sch.conserved:
-            rows["drho"] = np.zeros(len(rho))
+        for f in sch.conserved:  # rates (a, drho, ...) are zero until the first evaluation at t = 0
+            if f not in rows:
+                rows[f] = np.zeros((len(rho), dim) if FIELDS[f].vector else len(rho), dtype=FIELDS[f].dtype)
         return rows
 
     def initialise(self) -> None:
@@ -124,11 +125,13 @@ class Simulation:
         t0 = time.perf_counter()
         rows = self._initial_rows()
         self._total_weight = float(self.counts["fluid"] + self.wall_weight * self.counts["wall"])
-        if self.comm.size > 1:
+        if self.comm.size > 1:  # the initial partition (not counted as a rebalance)
             self.dec.partition(rows["x"], self._weights(rows["kind"]))
-            self.rebalances += 1
         rows = self.dec.migrate(rows, "x")
         self.state.set_owned(rows)
+        if self.scheme.transport:
+            transport_velocity(self.state["vt"], self.state["v"], self.state["at"], self.state["kind"],
+                               self.state.n_owned, 0.0)
         self._exchange(reorder=True)
         self._run_stages(0.0)
         self.dt = self._next_dt()
@@ -205,7 +208,9 @@ class Simulation:
         kind = st["kind"]
         for q, rate in sch.kicks:
             (kick_vector if st[q].ndim == 2 else kick_scalar)(st[q], st[rate], kind, n, 0.5 * dt)
-        drift(st["x"], st["v"], kind, n, dt)
+        if sch.transport:
+            transport_velocity(st["vt"], st["v"], st["at"], kind, n, 0.5 * dt)
+        drift(st["x"], st["vt"] if sch.transport else st["v"], kind, n, dt)
         tm["integrate"] += time.perf_counter() - t0
         self.step += 1
         self.t += dt
@@ -316,7 +321,7 @@ class Simulation:
             "h": self.scheme.h,
             "load_imbalance": self.imbalance,
             "load_imbalance_after_rebalance": self.max_imbalance_after_rebalance,
-            "rebalances": self.rebalances,
+            "rebalances": self.rebalances,  # repartitions during the run, after the initial one
             "ghost_fraction": ghosts / max(n, 1),
             "dt_limited_by": dict(self.dt_limits),
             "stage_seconds": timers,

@@ -35,6 +35,7 @@ _REGISTRY = [
     Field("v", "velocity", "f8", True, "m/s", "velocity"),
     Field("m", "mass", "f8", False, "kg", "mass (per unit length^(3-d) below 3D)"),
     Field("rho", "density", "f8", False, "kg/m^d", "density"),
+    Field("rhon", "number_density", "f8", False, "kg/m^d", "m_i sum_j W_ij: the density of the particle arrangement"),
     Field("p", "pressure", "f8", False, "Pa", "pressure"),
     Field("a", "acceleration", "f8", True, "m/s^2", "acceleration dv/dt"),
     Field("drho", "density_rate", "f8", False, "kg/m^d/s", "continuity equation d rho / dt"),

@@ -20,7 +20,7 @@ from .builders import make_builders
 from .fields import WALL
 from .integrator import kick_scalar
 from .kernels import get_kernel
-from .physics import wcsph
+from .physics import tvf, wcsph
 
 EOS_CODES = {"linear": wcsph.EOS_LINEAR, "tait": wcsph.EOS_TAIT}
 
@@ -174,6 +174,54 @@ class Momentum(_KernelStage):
                        *self.kargs, s.n, self.alpha, self.beta, self.c0, self.nu, self.wall_viscous, self.g, st["a"])
 
 
+class NumberDensity(_KernelStage):
+    """rho_i = m_i sum_j W_ij into ``target``: rho itself, or rhon beside an integrated rho."""
+
+    name = "number_density"
+    reads = ("kind", "m")
+    gathers = ("x",)
+
+    def __init__(self, kernel, h, target="rho"):
+        super().__init__(kernel, h)
+        self.target = target
+        self.writes = (target,)
+
+    def describe(self):
+        return f"number_density ({self.target}_i = m_i sum_j W_ij, Adami 2013)"
+
+    def run(self, s):
+        st = s.state
+        tvf.number_density(st["x"], st["m"], st["kind"], s.nl.start, s.nl.nbr, *self.kargs, s.n, st[self.target])
+
+
+class MomentumTVF(_KernelStage):
+    name = "momentum_tvf"
+    reads = ("kind", "m")
+    writes = ("a", "at")
+
+    def __init__(self, kernel, h, nu, p_background, gravity, walls, no_slip, volume="rho",
+                 subtract_average=False):
+        super().__init__(kernel, h)
+        self.nu, self.pb = float(nu), float(p_background)
+        self.subtract_average = bool(subtract_average)
+        self.g = np.asarray(gravity, float)
+        self.walls, self.wall_viscous = walls, bool(walls and no_slip)
+        self.volume = volume  # the density that gives particle volumes V = m / rho
+        self.gathers = ("x", "v", "vt", "m", volume, "p", "kind") + (("vw",) if walls else ())
+
+    def describe(self):
+        return (f"momentum_tvf: pressure{' - neighbour average (BQL 2009)' if self.subtract_average else ''}, "
+                f"extra stress A, laminar viscosity (nu {self.nu:g} m^2/s), background pressure {self.pb:g} Pa "
+                "(Adami 2013)")
+
+    def run(self, s):
+        st = s.state
+        vw = st["vw"] if self.walls else st["v"]
+        tvf.momentum_tvf(st["x"], st["v"], st["vt"], vw, st["m"], st[self.volume], st["p"], st["kind"], s.nl.start,
+                         s.nl.nbr, *self.kargs, s.n, self.nu, self.pb, self.wall_viscous, self.subtract_average,
+                         self.g, st["a"], st["at"])
+
+
 @dataclass
 class Scheme:
     """The stages of a case and everything the driver needs to step them."""
@@ -193,13 +241,17 @@ class Scheme:
     closes: list[tuple[str, str]]   # (quantity, rate) kicked by dt/2 after the stages
     stages: list[Stage]
     has_walls: bool
+    transport: bool = False         # advect with v~ = v + a_b dt/2 (Adami 2013) instead of v
     builders: list = field(default_factory=list)
     halo_fields: list[str] = field(default_factory=list)   # sent at the exchange point
     program: list = field(default_factory=list)            # ("halo", fields) | ("stage", Stage, on_ghosts)
     output_fields: list[str] = field(default_factory=list)
 
     def describe(self) -> list[str]:
-        lines = [f"kick: {', '.join(q for q, _ in self.kicks)} += dt/2 rate", "drift: x += v dt",
+        lines = [f"kick: {', '.join(q for q, _ in self.kicks)} += dt/2 rate"]
+        if self.transport:
+            lines.append("transport velocity: v~ = v + a_b dt/2")
+        lines += [f"drift: x += {'v~' if self.transport else 'v'} dt",
                  f"exchange: migrate, halo of {', '.join(self.halo_fields)}, cell list, neighbour list"]
         for item in self.program:
             if item[0] == "halo":
@@ -259,7 +311,15 @@ def build_scheme(case: dict) -> Scheme:
     conserved = ["id", "kind", "x", "v", "m", "a"]
     kicks, closes = [("v", "a")], [("v", "a")]
     fields = ["id", "kind", "x", "v", "m", "rho", "p", "a"]
-    if ph["density"] == "summation":
+    transport = "transport_velocity" in ph
+    if transport:
+        fields += ["vt", "at"]
+        # v~ is formed before the exchange point and read after it, so it must move with its
+        # particle; a_b is needed by the next step's v~.
+        conserved += ["vt", "at"]
+    if transport and ph["density"] == "summation":
+        stages.append(NumberDensity(kernel, h))
+    elif ph["density"] == "summation":
         stages.append(DensitySummation(kernel, h))
     else:
         delta = ph["delta_sph"] if "delta_sph" in ph else None
@@ -273,12 +333,28 @@ def build_scheme(case: dict) -> Scheme:
     if has_walls:
         stages.append(WallState(kernel, h, eos, gravity, no_slip))
         fields.append("vw")
-    stages.append(Momentum(kernel, h, eos["c0"], visc["alpha"], visc["beta"], visc["nu"], gravity,
-                           has_walls, no_slip))
+    if transport:
+        volume = "rho"
+        if ph["density"] == "continuity":  # pressure from the integrated rho, volumes from the particles
+            stages.append(NumberDensity(kernel, h, "rhon"))
+            fields.append("rhon")
+            volume = "rhon"
+        tv = ph["transport_velocity"]
+        stages.append(MomentumTVF(kernel, h, visc["nu"], tv["background_pressure"], gravity, has_walls,
+                                  no_slip, volume, tv["subtract_average_pressure"]))
+    else:
+        stages.append(Momentum(kernel, h, eos["c0"], visc["alpha"], visc["beta"], visc["nu"], gravity,
+                               has_walls, no_slip))
     scheme = Scheme(dim=dim, kernel=kernel, h=h, dx=dx, radius=kernel.support(h), c0=eos["c0"],
                     nu=visc["nu"], cfl=case["time"]["cfl"], dt_fixed=case["time"]["dt"], fields=fields,
                     conserved=conserved, kicks=kicks, closes=closes, stages=stages, has_walls=has_walls,
-                    builders=builders)
+                    transport=transport, builders=builders)
+    # Whatever the step writes before the exchange point and reads after it must travel with
+    # the particles through migration and re-sorting, or it would be read from the wrong rows.
+    before = {q for q, _ in kicks} | ({"vt"} if transport else set()) | {"x"}
+    after = {f for st in stages for f in st.reads + st.gathers}
+    stray = (before & after) - set(conserved)
+    assert not stray, f"fields {sorted(stray)} cross the exchange point but are not conserved"
     scheme.halo_fields, scheme.program = plan_exchanges(stages)
     scheme.output_fields = [f for f in ("id", "kind", "x", "v", "rho", "p", "m") if f in fields]
     return scheme

@@ -1,0 +1,68 @@
+"""Halo and migration on a hand-built fixture, checked against a brute-force global view.
+
+argv: PERIODIC_X (0/1) RADIUS
+Each rank starts with a random slab of a jittered lattice in [0, 1]^2 (periodic in x if asked,
+open in y), partitions it, migrates, builds a halo plan and exchanges fields; every rank checks
+that it holds, as owned or ghost rows, exactly the particles within RADIUS of its own.
+"""
+
+import sys
+
+import numpy as np
+from mpi4py import MPI
+
+from sph_mpi.decomposition import Decomposition, Domain
+
+comm = MPI.COMM_WORLD
+periodic_x, radius = bool(int(sys.argv[1])), float(sys.argv[2])
+domain = Domain([0.0, 0.0], [1.0, 1.0], [periodic_x, False])
+N = 40
+rng = np.random.default_rng(1)
+g = (np.arange(N) + 0.5) / N
+allx = np.stack(np.meshgrid(g, g, indexing="ij"), axis=-1).reshape(-1, 2) + (rng.random((N * N, 2)) - 0.5) * 0.02
+allid = np.arange(N * N, dtype=np.int64)
+# an arbitrary initial distribution: rank r starts with every P-th particle
+mine = allid % comm.size == comm.rank
+rows = {"x": allx[mine].copy(), "id": allid[mine], "f": 1.5 * allid[mine], "kind": (allid[mine] % 3).astype(np.int8)}
+
+dec = Decomposition(comm, domain)
+dec.partition(rows["x"], np.ones(len(rows["x"])))
+rows = dec.migrate(rows, "x")
+# every row is in its owner's box, nothing was lost or duplicated
+assert np.all(dec.owners(rows["x"]) == comm.rank)
+ids = np.concatenate(comm.allgather(rows["id"]))
+assert np.array_equal(np.sort(ids), allid), "migration lost or duplicated particles"
+assert np.array_equal(rows["f"], 1.5 * rows["id"]) and np.array_equal(rows["kind"], rows["id"] % 3)
+counts = comm.allgather(len(rows["id"]))
+imbalance = max(counts) / np.mean(counts)
+
+n = len(rows["id"])
+plan = dec.halo_plan(rows["x"], n, radius)
+cap = n + plan.n_ghost
+state = {}
+for k, a in rows.items():
+    state[k] = np.zeros((cap,) + a.shape[1:], a.dtype)
+    state[k][:n] = a
+plan.exchange(state, shifted="x")
+x, idr = state["x"], state["id"]
+assert np.array_equal(state["f"][n:], 1.5 * idr[n:]), "ghost field values differ from their owners'"
+# ghost positions are the owners' positions, shifted by a whole period at most
+d = x[n:] - allx[idr[n:]]
+assert np.allclose(d[:, 1], 0.0, atol=0) and np.all(np.isin(np.round(d[:, 0], 12), [0.0, 1.0, -1.0]))
+
+# brute force: every particle within radius of an owned one (minimum image along periodic x)
+for i in range(n):
+    diff = allx - x[i]
+    if periodic_x:
+        diff[:, 0] -= np.round(diff[:, 0])
+    want = set(allid[np.linalg.norm(diff, axis=1) < radius].tolist())
+    have = set(idr[np.linalg.norm(x - x[i], axis=1) < radius].tolist())
+    assert want == have, (comm.rank, i, want ^ have)
+
+# replay the same plan for new values of a field
+state["f"][:n] = -state["id"][:n]
+plan.exchange({"f": state["f"]})
+assert np.array_equal(state["f"][n:], -idr[n:]), "replayed exchange did not refresh the ghosts"
+ok = comm.allreduce(1)
+if comm.rank == 0:
+    print(f"OK ranks={comm.size} imbalance={imbalance:.3f} ghosts_rank0={plan.n_ghost}")

@@ -1,0 +1,48 @@
+"""Determinism (DESIGN.md section 4): outputs sorted by id are bitwise identical on 1, 2, 3 ranks."""
+
+import json
+
+import numpy as np
+import pytest
+from conftest import run_cli
+
+from sph_mpi.io import read_snapshot
+
+pytestmark = pytest.mark.mpi
+
+CASES = {
+    # a walled free surface: continuity + delta-SPH, Tait EOS, Adami walls, gravity
+    "dam_break": ["dam_break_2d", "--set", "resolution=16"],
+    # periodic in both directions: transport velocity, BQL, quintic spline, self-images on one rank
+    "periodic": ["taylor_green_2d", "--set", "resolution=24"],
+    # periodic channel between walls, no-slip viscous walls
+    "channel": ["poiseuille_2d"],
+}
+
+
+def _sorted_final(out):
+    s = read_snapshot(sorted(out.glob("snapshot_*.h5"))[-1])
+    order = np.argsort(s.fields["id"])
+    return s, {k: v[order] for k, v in s.fields.items()}
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_bitwise_identical_on_1_2_3_ranks(tmp_path, name):
+    steps = 60
+    results = {}
+    for ranks in (1, 2, 3):
+        out = tmp_path / f"r{ranks}"
+        # a low threshold forces repartitions during the run, so migration after a rebalance is exercised
+        run_cli(ranks, *CASES[name], "--steps", str(steps), "--set", "parallel.rebalance_threshold=1.001",
+                "--set", "output.every=null", "--set", "output.every_steps=30", "--output", out, "-q", timeout=240)
+        summary = json.loads((out / "summary.json").read_text())
+        assert summary["steps"] == steps and summary["ranks"] == ranks
+        if ranks > 1:
+            assert summary["rebalances"] >= 1, summary
+        results[ranks] = _sorted_final(out)
+    s1, f1 = results[1]
+    for ranks in (2, 3):
+        s, f = results[ranks]
+        assert s.step == s1.step and s.time == s1.time  # the same dt sequence, bit for bit
+        for k in f1:
+            assert np.array_equal(f1[k], f[k]), f"{name}: field {k} differs between 1 and {ranks} ranks"

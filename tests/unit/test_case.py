@@ -1,0 +1,112 @@
+"""Case files: validation with key paths, close matches, --set, safe YAML, bundled cases."""
+
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from sph_mpi.case import apply_overrides, dump_case, find_case, load_case, parse_yaml, validate
+from sph_mpi.cases import bundled_cases
+from sph_mpi.errors import CaseError
+
+
+def base():
+    return yaml.safe_load(find_case("dam_break_2d").read_text())
+
+
+@pytest.mark.parametrize("name", sorted(bundled_cases()))
+def test_every_bundled_case_validates_and_round_trips(name):
+    case = load_case(name)
+    assert case["name"] == name
+    assert isinstance(case["resolution"], int)
+    again = validate(yaml.safe_load(dump_case(case)))  # the resolved case saved with a run reloads as is
+    assert again == case
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda d: d["physics"]["viscosity"].update(alpah=0.1),
+     "physics.viscosity.alpah: unknown key (did you mean 'alpha'?)"),
+    (lambda d: d.update(resolutoin=3), "resolutoin: unknown key (did you mean 'resolution'?)"),
+    (lambda d: d["physics"].update(kernel="wendland_c3"), "physics.kernel: 'wendland_c3' is not one of"),
+    (lambda d: d["physics"]["eos"].update(c0=-1.0), "physics.eos.c0: must be > 0 (got -1.0)"),
+    (lambda d: d["physics"]["eos"].update(c0="fast"), "physics.eos.c0: must be a finite number, not 'fast'"),
+    (lambda d: d.update(resolution=2.5), "resolution: must be an integer, not 2.5"),
+    (lambda d: d["time"].pop("end"), "time.end: is required"),
+    (lambda d: d["domain"].update(lo=[0.0]), "domain.lo: must have 2 entries (one per dimension), not 1"),
+    (lambda d: d["time"].update(cfl=1.5), "time.cfl: must be in (0, 1] (got 1.5)"),
+    (lambda d: d["particles"][0].update(type="fluid_blok"),
+     "particles[0].type: unknown builder 'fluid_blok' (did you mean 'fluid_block'?)"),
+    (lambda d: d["particles"][1].update(sides=["x-", "w+"]), "particles[1].sides: 'w+' is not a side"),
+    (lambda d: d["physics"].update(density="summation"), "physics.delta_sph: density diffusion needs"),
+    (lambda d: d["domain"].update(hi=[4.3, -1.0]), "domain.hi[1]: must be > domain.lo[1]"),
+    (lambda d: d["physics"].update(gravity=[0.0, float("nan")]), "physics.gravity[1]: must be a finite number"),
+])
+def test_bad_values_name_their_key_path(edit, message):
+    d = base()
+    edit(d)
+    with pytest.raises(CaseError) as err:
+        validate(d)
+    assert message in str(err.value)
+    assert "\n" not in str(err.value)
+
+
+def test_periodic_box_must_hold_the_kernel_support_twice():
+    d = yaml.safe_load(find_case("taylor_green_2d").read_text())
+    d["resolution"] = 4
+    with pytest.raises(CaseError, match="resolution: too coarse"):
+        validate(d)
+
+
+def test_set_overrides_any_key_and_rejects_unknown_ones():
+    d = apply_overrides(base(), ["resolution=40", "physics.eos.c0=50", "particles.0.hi=[1.0, 1.5]",
+                                 "physics.viscosity.alpha=0.2", "time.dt=1e-4"])
+    case = validate(d)
+    assert case["resolution"] == 40 and case["physics"]["eos"]["c0"] == 50.0
+    assert case["particles"][0]["hi"] == [1.0, 1.5] and case["time"]["dt"] == 1e-4
+    with pytest.raises(CaseError, match=r"physics\.eos\.co: unknown key \(did you mean 'c0'\?\)"):
+        apply_overrides(base(), ["physics.eos.co=3"])
+    with pytest.raises(CaseError, match="expected KEY=VALUE"):
+        apply_overrides(base(), ["resolution"])
+    with pytest.raises(CaseError, match="no list entry 7"):
+        apply_overrides(base(), ["particles.7.lo=[0, 0]"])
+
+
+def test_yaml_is_read_safely():
+    with pytest.raises(CaseError, match="not valid YAML"):
+        parse_yaml("name: !!python/object/apply:os.system ['echo pwned']\n")
+    with pytest.raises(CaseError, match="not valid YAML at line 2"):
+        parse_yaml("name: a\n  dim: [2\n")
+    with pytest.raises(CaseError, match="duplicate key 'dim'"):
+        parse_yaml("dim: 2\ndim: 3\n")
+
+
+def test_unknown_case_names_the_closest_bundled_one():
+    with pytest.raises(CaseError, match="did you mean 'dam_break_2d'"):
+        find_case("dam_brake_2d")
+    with pytest.raises(CaseError, match="no such case file: missing.yaml"):
+        find_case("missing.yaml")
+
+
+def _cli(*args, cwd):
+    return subprocess.run([sys.executable, "-m", "sph_mpi", *args], capture_output=True, text=True, cwd=cwd,
+                          timeout=120)
+
+
+def test_cli_bad_case_is_one_line_exit_2_and_writes_nothing(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    d = base()
+    d["physics"]["viscosity"]["alpah"] = 0.1
+    bad.write_text(yaml.safe_dump(d))
+    out = tmp_path / "out"
+    r = _cli(str(bad), "--output", str(out), cwd=tmp_path)
+    assert r.returncode == 2
+    assert r.stderr.strip().splitlines() == [
+        "sph-mpi: case error: physics.viscosity.alpah: unknown key (did you mean 'alpha'?)"]
+    assert not out.exists()
+    r = _cli("dam_break_2d", "--set", "physics.eos.c0=0", "--output", str(out), cwd=tmp_path)
+    assert r.returncode == 2 and "physics.eos.c0: must be > 0" in r.stderr and not out.exists()
+    r = _cli("dam_break_2d", "--stepz", "3", cwd=tmp_path)
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
+    r = _cli("nothere.yaml", cwd=tmp_path)
+    assert r.returncode == 2 and "no such case file: nothere.yaml" in r.stderr

@@ -1,0 +1,174 @@
+"""Each WCSPH term against an O(N^2) brute-force evaluation, conservation, stage selection."""
+
+import numpy as np
+import pytest
+
+from sph_mpi.case import load_case
+from sph_mpi.fields import FLUID, WALL
+from sph_mpi.kernels import get_kernel
+from sph_mpi.neighbours import CellGrid, NeighbourList
+from sph_mpi.physics import wcsph
+from sph_mpi.scheme import build_scheme, plan_exchanges
+
+G = np.array([0.3, -9.81])
+
+
+def cloud(n=300, walls=60, seed=0):
+    """Disordered fluid above a strip of wall particles, with random fields."""
+    rng = np.random.default_rng(seed)
+    xf = rng.random((n, 2)) * [1.0, 0.6] + [0.0, 0.1]
+    xw = np.stack([rng.random(walls), rng.random(walls) * 0.1], axis=1)
+    x = np.concatenate([xf, xw])
+    kind = np.concatenate([np.zeros(n, np.int8), np.ones(walls, np.int8)])
+    N = len(x)
+    return dict(x=x, kind=kind, v=rng.normal(size=(N, 2)), m=1.0 + 0.1 * rng.random(N),
+                rho=1000.0 + 5 * rng.normal(size=N), p=100.0 * rng.normal(size=N),
+                vw=rng.normal(size=(N, 2)), ids=np.arange(N, dtype=np.int64))
+
+
+def pairs(x, kernel, h):
+    """Brute force: r_ij vectors, distances, W and W' for every ordered pair within support."""
+    rij = x[:, None, :] - x[None, :, :]
+    r = np.linalg.norm(rij, axis=2)
+    w = kernel.w(r, h)
+    dw = kernel.dw_dr(r, h)
+    return rij, r, w, dw
+
+
+def nlist(c, kernel, h):
+    grid = CellGrid(np.zeros(2) - 1.0, kernel.support(h), c["x"], c["ids"])
+    return NeighbourList().build(grid, c["x"], len(c["x"]), radius=kernel.support(h))
+
+
+@pytest.mark.parametrize("name", ["cubic_spline", "wendland_c2", "quintic_spline"])
+def test_density_summation_matches_brute_force(name):
+    c, k, h = cloud(), get_kernel(name, 2), 0.06
+    nl = nlist(c, k, h)
+    rho = np.zeros(len(c["x"]))
+    wcsph.density_summation(c["x"], c["m"], c["kind"], nl.start, nl.nbr, k.code, 2, k.sigma, h, len(rho), rho)
+    _, _, w, _ = pairs(c["x"], k, h)
+    ref = (w * c["m"][None, :]).sum(axis=1)
+    fluid = c["kind"] == FLUID
+    np.testing.assert_allclose(rho[fluid], ref[fluid], rtol=1e-12)
+
+
+def test_continuity_with_delta_sph_matches_brute_force():
+    c, k, h = cloud(), get_kernel("wendland_c2", 2), 0.06
+    nl = nlist(c, k, h)
+    delta, c0, rho0, gamma = 0.1, 30.0, 1000.0, 7.0
+    out = np.zeros(len(c["x"]))
+    wcsph.continuity(c["x"], c["v"], c["m"], c["rho"], c["kind"], nl.start, nl.nbr, k.code, 2, k.sigma, h,
+                     len(out), delta, c0, rho0, wcsph.EOS_TAIT, gamma, G, out)
+    rij, r, _, dw = pairs(c["x"], k, h)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        gradw = np.where(r[..., None] > 0, dw[..., None] * rij / r[..., None], 0.0)
+    vij = c["v"][:, None, :] - c["v"][None, :, :]
+    ref = (c["m"][None, :] * (vij * gradw).sum(axis=2)).sum(axis=1)
+    # delta-SPH on fluid-fluid pairs, with the hydrostatic density difference
+    pH = rho0 * (-(rij * G).sum(axis=2))                      # rho0 g . (r_j - r_i)
+    B = rho0 * c0**2 / gamma
+    rhoH = rho0 * ((1 + pH / B) ** (1 / gamma) - 1)
+    psi = 2 * (c["rho"][None, :] - c["rho"][:, None] - rhoH) * (-r * dw) / (r**2 + 0.01 * h * h)
+    ff = (c["kind"][:, None] == FLUID) & (c["kind"][None, :] == FLUID) & (r > 0)
+    ref += delta * h * c0 * np.where(ff, psi * (c["m"] / c["rho"])[None, :], 0.0).sum(axis=1)
+    fluid = c["kind"] == FLUID
+    np.testing.assert_allclose(out[fluid], ref[fluid], rtol=1e-10, atol=1e-10 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("no_slip", [True, False])
+def test_momentum_matches_brute_force(no_slip):
+    c, k, h = cloud(), get_kernel("wendland_c2", 2), 0.06
+    nl = nlist(c, k, h)
+    alpha, beta, c0, nu = 0.1, 0.05, 30.0, 1e-3
+    a = np.zeros_like(c["x"])
+    wcsph.momentum(c["x"], c["v"], c["vw"], c["m"], c["rho"], c["p"], c["kind"], nl.start, nl.nbr, k.code, 2,
+                   k.sigma, h, len(a), alpha, beta, c0, nu, no_slip, G, a)
+    rij, r, _, dw = pairs(c["x"], k, h)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        gradw = np.where(r[..., None] > 0, dw[..., None] * rij / r[..., None], 0.0)
+    wall_j = (c["kind"] == WALL)[None, :]
+    vj = np.where(wall_j[..., None], c["vw"][None, :, :], c["v"][None, :, :])
+    vij = c["v"][:, None, :] - vj
+    viscous = ~wall_j | no_slip
+    vr = (vij * rij).sum(axis=2)
+    mu = h * vr / (r**2 + 0.01 * h * h)
+    rhobar = 0.5 * (c["rho"][:, None] + c["rho"][None, :])
+    Pi = np.where((vr < 0) & viscous, (-alpha * c0 * mu + beta * mu**2) / rhobar, 0.0)
+    pij = c["p"][:, None] / c["rho"][:, None] ** 2 + c["p"][None, :] / c["rho"][None, :] ** 2 + Pi
+    ref = -(c["m"][None, :, None] * pij[..., None] * gradw).sum(axis=1)
+    lam = c["m"][None, :] * nu * (c["rho"][:, None] + c["rho"][None, :]) / (c["rho"][:, None] * c["rho"][None, :]) \
+        * (rij * gradw).sum(axis=2) / (r**2 + 0.01 * h * h)
+    ref += (np.where(viscous, lam, 0.0)[..., None] * vij).sum(axis=1)
+    ref += G
+    fluid = c["kind"] == FLUID
+    np.testing.assert_allclose(a[fluid], ref[fluid], rtol=1e-9, atol=1e-10 * np.abs(ref).max())
+
+
+def test_pair_forces_conserve_momentum_to_round_off():
+    """Without walls or body force the symmetric form is antisymmetric pair by pair."""
+    c, k, h = cloud(walls=0), get_kernel("wendland_c2", 2), 0.06
+    nl = nlist(c, k, h)
+    a = np.zeros_like(c["x"])
+    wcsph.momentum(c["x"], c["v"], c["v"], c["m"], c["rho"], c["p"], c["kind"], nl.start, nl.nbr, k.code, 2,
+                   k.sigma, h, len(a), 0.1, 0.1, 30.0, 1e-3, False, np.zeros(2), a)
+    total = (c["m"][:, None] * a).sum(axis=0)
+    scale = np.abs(c["m"][:, None] * a).sum(axis=0)
+    assert np.all(np.abs(total) < 1e-13 * scale), (total, scale)
+
+
+def test_equation_of_state_and_its_inverse():
+    rho = np.array([990.0, 1000.0, 1013.0])
+    kind = np.zeros(3, np.int8)
+    p = np.zeros(3)
+    wcsph.equation_of_state(rho, kind, 3, wcsph.EOS_LINEAR, 1000.0, 20.0, 7.0, 5.0, p)
+    np.testing.assert_allclose(p, 400.0 * (rho - 1000.0) + 5.0)
+    wcsph.equation_of_state(rho, kind, 3, wcsph.EOS_TAIT, 1000.0, 20.0, 7.0, 0.0, p)
+    np.testing.assert_allclose(p, 1000.0 * 400.0 / 7.0 * ((rho / 1000.0) ** 7 - 1.0))
+
+
+def test_wall_state_extrapolates_hydrostatic_pressure():
+    """A wall particle below a hydrostatic column gets p_f + rho g depth (Adami 2012)."""
+    k, h, dx = get_kernel("wendland_c2", 2), 0.013, 0.01
+    g = np.array([0.0, -9.81])
+    xs = np.arange(-0.1, 0.1, dx) + dx / 2
+    fluid = np.array([[x, y] for x in xs for y in np.arange(dx / 2, 0.1, dx)])
+    wall = np.array([[0.0, -dx / 2]])
+    x = np.concatenate([wall, fluid])
+    kind = np.concatenate([[WALL], np.zeros(len(fluid), np.int8)]).astype(np.int8)
+    p = np.concatenate([[0.0], 1000.0 * 9.81 * (0.1 - fluid[:, 1])])
+    rho = np.full(len(x), 1000.0)
+    v = np.zeros_like(x)
+    vw = np.zeros_like(x)
+    nl = NeighbourList().build(CellGrid(np.array([-1.0, -1.0]), k.support(h), x, np.arange(len(x))), x, 1,
+                               radius=k.support(h))
+    wcsph.wall_state(x, v, rho, p, kind, nl.start, nl.nbr, k.code, 2, k.sigma, h, 1, g, wcsph.EOS_LINEAR,
+                     1000.0, 20.0, 7.0, 0.0, True, vw)
+    assert abs(p[0] - 1000.0 * 9.81 * (0.1 + dx / 2)) < 1e-9 * p[0]
+    assert abs(rho[0] - (1000.0 + p[0] / 400.0)) < 1e-9
+
+
+def test_a_scene_builds_only_the_stages_and_fields_it_needs():
+    tg = build_scheme(load_case("taylor_green_2d"))
+    assert "vw" not in tg.fields and not tg.has_walls
+    assert not any(s.name == "wall_state" for s in tg.stages)
+    assert all(not np.any(getattr(s, "g", np.zeros(1))) for s in tg.stages)  # no gravity anywhere
+    db = build_scheme(load_case("dam_break_2d"))
+    assert "vw" in db.fields and any(s.name == "wall_state" for s in db.stages)
+    assert "vt" not in db.fields and "rhon" not in db.fields
+    summation = build_scheme(load_case("dam_break_2d", ["physics.density=summation", "physics.delta_sph=null"]))
+    assert "drho" not in summation.fields and "rho" not in summation.conserved
+
+
+def test_exchange_plan_refreshes_stale_fields_and_reuses_current_ones():
+    db = build_scheme(load_case("dam_break_2d"))
+    halos = [item[1] for item in db.program if item[0] == "halo"]
+    assert sorted(halos[0]) == ["p", "rho"]               # after the EOS, before the wall state
+    assert sorted(halos[1]) == ["p", "rho", "vw"]         # after the wall state, before momentum
+    assert {"x", "v", "m", "rho", "kind", "id"} <= set(db.halo_fields)
+    # a summation scheme without walls runs its EOS on the ghost rows too: no p exchange needed
+    s = build_scheme(load_case("taylor_green_2d", ["physics.density=summation", "physics.delta_sph=null",
+                                                   "physics.transport_velocity=null"]))
+    eos = [item for item in s.program if item[0] == "stage" and item[1].name == "equation_of_state"][0]
+    assert eos[2] is False  # rho was just recomputed on owned rows only, so it must be refreshed
+    initial, program = plan_exchanges(s.stages)
+    assert [i[1] for i in program if i[0] == "halo"] == [["rho", "p"]]
