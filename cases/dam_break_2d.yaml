@@ -23,9 +23,12 @@ physics:
   h_factor: 1.3
   density: continuity
   eos: {type: tait, rho0: 1000.0, c0: 62.64, gamma: 7.0}   # c0 = 10 sqrt(2 g 2a)
-  viscosity: {alpha: 0.1}
+  # PySPH's dam_break_2d setting: artificial viscosity alpha 0.25, which also acts between fluid
+  # and walls. That wall friction is numerical (it scales with h): with free-slip walls the front
+  # leads Martin & Moyce by 12-16 % for T in 1..2.6 (their gate opened in finite time).
+  viscosity: {alpha: 0.25}
   gravity: [0.0, -9.81]
-  walls: {slip: free_slip}
+  walls: {slip: no_slip}
   delta_sph: {delta: 0.1}
 time:
   end: 0.6773          # T = t sqrt(2 g / a) = 3

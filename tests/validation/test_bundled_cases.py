@@ -1,0 +1,82 @@
+"""Each bundled case against its reference, with the thresholds stated here (issue targets).
+
+Runs on 2 ranks: the validation also exercises the decomposition, and the 2 cores of CI share
+the work.
+"""
+
+import json
+
+import numpy as np
+import pytest
+from conftest import run_cli
+
+from sph_mpi.case import load_case
+from sph_mpi.io import read_snapshot
+from sph_mpi.reference import evaluate
+from sph_mpi.reference.metrics import snapshots
+
+pytestmark = pytest.mark.mpi
+
+
+def run_case(tmp_path, name, *sets, ranks=2, timeout=600):
+    out = tmp_path / name
+    args = [name, "--output", out, "-q"]
+    for s in sets:
+        args += ["--set", s]
+    run_cli(ranks, *args, timeout=timeout)
+    case = load_case(str(out / "case.yaml"))
+    return case, out
+
+
+def fluid_positions(out):
+    for f in snapshots(out):
+        s = read_snapshot(f, fields=["position", "kind"])
+        yield s, s.fields["position"][s.fields["kind"] == 0]
+
+
+def test_hydrostatic_tank_settles_to_the_exact_pressure(tmp_path):
+    """p = rho0 g (H - y) at t sqrt(g/H) = 20: L2 <= 1 % of rho0 g H, |v|max <= 0.01 sqrt(gH)."""
+    case, out = run_case(tmp_path, "hydrostatic_tank_2d")
+    err = evaluate(case, out)
+    assert err["time_nondim"] >= 20 - 1e-9
+    assert err["error_pressure_l2"] <= 0.01, err
+    assert err["error_velocity_max"] <= 0.01, err
+    first, last = read_snapshot(snapshots(out)[0]), read_snapshot(snapshots(out)[-1])
+    m0 = first.fields["mass"][np.argsort(first.fields["id"])]
+    m1 = last.fields["mass"][np.argsort(last.fields["id"])]
+    assert np.array_equal(m0, m1)  # mass is carried by the particles: exact
+    for s, x in fluid_positions(out):  # nobody passes through the walls (inner faces 0 and 2 m)
+        assert x[:, 0].min() > 0.0 and x[:, 0].max() < 2.0 and x[:, 1].min() > 0.0, s.time
+
+
+def test_dam_break_front_and_stability_to_T8(tmp_path):
+    """Martin & Moyce (1952): SPH leads the experiment early (their gate opened in finite time),
+    by at most 10 % over T in 1..2.6 and never trails it by more than 5 %; stable to T = 8, with
+    every particle inside the tank."""
+    case, out = run_case(tmp_path, "dam_break_2d", "time.end=1.8062")  # T = 8.0005
+    err = evaluate(case, out)
+    rel = np.array(err["front_relative"])
+    assert len(rel) == 3, err  # the data points at T = 1.22, 2.00, 2.55
+    assert rel.max() <= 0.10 and rel.min() >= -0.05, err
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "completed" and summary["time"] * np.sqrt(2 * 9.81) >= 8.0 - 1e-6
+    for s, x in fluid_positions(out):
+        assert np.isfinite(x).all(), s.time
+        assert x[:, 0].min() > 0.0 and x[:, 0].max() < 4.0 and x[:, 1].min() > 0.0, s.time
+
+
+def test_taylor_green_decay_at_resolution_50(tmp_path):
+    """At t = 2: decay error of max|u| <= 1 % and L1 velocity error <= 5 % at resolution 50."""
+    case, out = run_case(tmp_path, "taylor_green_2d")
+    assert case["resolution"] == 50
+    err = evaluate(case, out)
+    assert abs(err["time"] - 2.0) < 1e-12
+    assert err["error_decay"] <= 0.01, err
+    assert err["error_l1"] <= 0.05, err
+
+
+def test_poiseuille_steady_profile(tmp_path):
+    """L2 of u(y) against the series solution <= 1 % of u_max."""
+    case, out = run_case(tmp_path, "poiseuille_2d")
+    err = evaluate(case, out)
+    assert err["error_velocity_l2"] <= 0.01, err
