@@ -79,4 +79,4 @@ fi
 $pip install -q --no-build-isolation --no-deps -e . || die "installing sph-mpi failed"
 "$venv/bin/python" -c "import sph_mpi, sph_mpi.io, sph_mpi.decomposition" || die "sph_mpi does not import"
 echo "$want" > "$stamp"
-say "ready: $venv/bin/sph-mpi ($("$venv/bin/python" -c 'import mpi4py.MPI as M; print(M.Get_library_version().splitlines()[0])'))"
+say "ready: $venv/bin/sph-mpi ($("$venv/bin/python" -c 'import mpi4py.MPI as M; print(M.Get_library_version().splitlines()[0].strip(chr(0)))'))"

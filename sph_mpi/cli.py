@@ -1,6 +1,7 @@
 """The ``sph-mpi`` command.
 
     mpirun -n N sph-mpi CASE [--output DIR] [--steps N] [--set KEY=VALUE]... [--check]
+    sph-mpi plot OUTPUT_DIR [--field F] [--step N] [--out FILE.png]
 
 CASE is a YAML file or the name of a bundled case (``sph-mpi --list`` shows them). Exit status:
 0 done, 1 internal or I/O error, 2 bad case or command line (one line on stderr naming the
@@ -14,7 +15,13 @@ import sys
 
 from .errors import EXIT_CASE, CaseError, install_mpi_excepthook
 
-SUBCOMMANDS = {}
+def _plot(argv):
+    from .plot import plot_main
+
+    return plot_main(argv)
+
+
+SUBCOMMANDS = {"plot": _plot}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -121,7 +128,7 @@ def run_main(argv) -> int:
 def summary_paragraph(s: dict, output: str) -> str:
     rate = s["particle_steps_per_second"]
     rate_txt = f"{rate:.3g} particle-steps/s" if rate else "no steps timed"
-    bal = (f" Load imbalance {s['load_imbalance']:.3f} (max/mean), {s['rebalances']} partition(s); "
+    bal = (f" Load imbalance {s['load_imbalance']:.3f} (max/mean), {s['rebalances']} rebalance(s); "
            f"ghosts {100 * s['ghost_fraction']:.1f}% of particles." if s["ranks"] > 1 else "")
     return (f"{s['case']}: {s['status']}, {s['steps_this_run']} steps to t = {s['time']:.5g} s in "
             f"{s['wall_seconds']:.1f} s on {s['ranks']} rank(s) ({s['particles']} particles: "
