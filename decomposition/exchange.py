@@ -85,6 +85,8 @@ class HaloPlan:
         self.n_owned = n_owned
         x = x[:n_owned]
         shifts = np.vstack([np.zeros((1, dim)), domain.image_shifts()])
+        if P == 1 and len(shifts) == 1:  # one rank, nothing periodic: nobody needs ghosts
+            shifts = shifts[:0]
         mybox = tree.boxes[me]
         # Boxes do not overlap, so only rows within `radius` of this box's faces can lie within
         # `radius` of another box (or of a periodic image of this one): test just that band.

@@ -21,7 +21,11 @@ from numba import njit
 
 
 class CellGrid:
-    """Rows binned into global cells: ``rows[cell_start[c]:cell_start[c + 1]]`` lie in local cell c."""
+    """Rows binned into global cells: ``rows[cell_start[c]:cell_start[c + 1]]`` lie in local cell c.
+
+    ``x_sorted`` holds the positions in that order, so the neighbour search reads them
+    sequentially instead of through the row indirection.
+    """
 
     def __init__(self, origin, cell_size, x, ids):
         self.dim = x.shape[1]
@@ -29,6 +33,7 @@ class CellGrid:
         self.origin = np.ascontiguousarray(origin, dtype=np.float64)
         self.cell_of, self.cell_start, self.rows, self.shape = bin_rows(x, ids, self.origin, self.cell_size)
         self.stencil = stencil_offsets(self.shape)
+        self.x_sorted = x[self.rows]
 
 
 @njit(cache=True)
@@ -98,19 +103,22 @@ def bin_rows(x, ids, origin, cell_size):
 
 @njit(cache=True)
 def stencil_offsets(shape):
-    """Linear offsets of the 3^d cells around a cell, in one fixed order on every rank.
+    """Linear offsets of the first of each run of 3 stencil cells along the last axis.
 
-    Entry k has offsets (o_0, ..., o_{d-1}) = base-3 digits of k minus 1, last axis fastest:
-    lexicographic in the global cell offsets, whatever the local grid's shape.
+    The 3^d cells around a cell, walked in one fixed order on every rank: lexicographic in the
+    global cell offsets (o_0, ..., o_{d-1}), last axis fastest, whatever the local grid's shape.
+    Along the last axis three neighbouring cells are adjacent in the row-major grid, so their
+    rows are one contiguous range ``rows[cell_start[c]:cell_start[c + 3]]``: the search walks
+    3^(d-1) ranges, not 3^d cells, in exactly that order.
     """
     dim = shape.shape[0]
-    n = 3**dim
+    n = 3 ** (dim - 1)
     out = np.empty(n, np.int64)
     for k in range(n):
         rem = k
-        off = 0
-        stride = 1
-        for d in range(dim - 1, -1, -1):
+        off = -1  # the run along the last axis starts at offset -1
+        stride = shape[dim - 1]
+        for d in range(dim - 2, -1, -1):
             o = rem % 3 - 1
             rem //= 3
             off += o * stride
@@ -120,7 +128,7 @@ def stencil_offsets(shape):
 
 
 @njit(cache=True)
-def _neighbours_fixed(x, n_query, cell_of, cell_start, rows, stencil, radius, cap):
+def _neighbours_fixed(x, xs, n_query, cell_of, cell_start, rows, stencil, radius, cap):
     dim = x.shape[1]
     r2max = radius * radius
     start = np.empty(n_query + 1, np.int64)
@@ -129,25 +137,31 @@ def _neighbours_fixed(x, n_query, cell_of, cell_start, rows, stencil, radius, ca
     start[0] = 0
     for i in range(n_query):
         ci = cell_of[i]
+        xi0 = x[i, 0]
+        xi1 = x[i, 1] if dim > 1 else 0.0
+        xi2 = x[i, 2] if dim > 2 else 0.0
         for s in range(stencil.shape[0]):
             c = ci + stencil[s]
-            for jj in range(cell_start[c], cell_start[c + 1]):
-                j = rows[jj]
-                r2 = 0.0
-                for d in range(dim):
-                    dx = x[i, d] - x[j, d]
-                    r2 += dx * dx
+            for jj in range(cell_start[c], cell_start[c + 3]):
+                d0 = xi0 - xs[jj, 0]
+                r2 = d0 * d0
+                if dim > 1:
+                    d1 = xi1 - xs[jj, 1]
+                    r2 += d1 * d1
+                if dim > 2:
+                    d2 = xi2 - xs[jj, 2]
+                    r2 += d2 * d2
                 if r2 < r2max:
                     if k == cap:
                         return start, nbr, -1  # too small: the caller retries with more room
-                    nbr[k] = j
+                    nbr[k] = rows[jj]
                     k += 1
         start[i + 1] = k
     return start, nbr, k
 
 
 @njit(cache=True)
-def _neighbours_variable(x, h, kappa, n_query, cell_of, cell_start, rows, stencil, cap):
+def _neighbours_variable(x, xs, h, kappa, n_query, cell_of, cell_start, rows, stencil, cap):
     """As _neighbours_fixed, with the symmetric radius kappa max(h_i, h_j) of each pair."""
     dim = x.shape[1]
     start = np.empty(n_query + 1, np.int64)
@@ -159,11 +173,11 @@ def _neighbours_variable(x, h, kappa, n_query, cell_of, cell_start, rows, stenci
         hi = h[i]
         for s in range(stencil.shape[0]):
             c = ci + stencil[s]
-            for jj in range(cell_start[c], cell_start[c + 1]):
+            for jj in range(cell_start[c], cell_start[c + 3]):
                 j = rows[jj]
                 r2 = 0.0
                 for d in range(dim):
-                    dx = x[i, d] - x[j, d]
+                    dx = x[i, d] - xs[jj, d]
                     r2 += dx * dx
                 hij = hi if hi > h[j] else h[j]
                 rad = kappa * hij
@@ -192,10 +206,10 @@ class NeighbourList:
         cap = max(self._cap, 32 * max(n_query, 1))
         while True:
             if h is None:
-                start, nbr, k = _neighbours_fixed(x, n_query, grid.cell_of, grid.cell_start, grid.rows,
-                                                  grid.stencil, float(radius), cap)
+                start, nbr, k = _neighbours_fixed(x, grid.x_sorted, n_query, grid.cell_of, grid.cell_start,
+                                                  grid.rows, grid.stencil, float(radius), cap)
             else:
-                start, nbr, k = _neighbours_variable(x, h, float(kappa), n_query, grid.cell_of,
+                start, nbr, k = _neighbours_variable(x, grid.x_sorted, h, float(kappa), n_query, grid.cell_of,
                                                      grid.cell_start, grid.rows, grid.stencil, cap)
             if k >= 0:
                 break

@@ -79,8 +79,7 @@ class Continuity(_KernelStage):
     def __init__(self, kernel, h, eos, gravity, delta=0.0, hydrostatic=True):
         super().__init__(kernel, h)
         self.delta = float(delta)
-        self.c0, self.rho0, self.gamma = eos["c0"], eos["rho0"], eos["gamma"]
-        self.eos = EOS_CODES[eos["type"]]
+        self.c0, self.rho0 = eos["c0"], eos["rho0"]
         self.g = np.asarray(gravity, float) if hydrostatic else np.zeros(len(gravity))
 
     def describe(self):
@@ -89,7 +88,7 @@ class Continuity(_KernelStage):
     def run(self, s):
         st = s.state
         wcsph.continuity(st["x"], st["v"], st["m"], st["rho"], st["kind"], s.nl.start, s.nl.nbr, *self.kargs,
-                         s.n, self.delta, self.c0, self.rho0, self.eos, self.gamma, self.g, st["drho"])
+                         s.n, self.delta, self.c0, self.rho0, self.g, st["drho"])
 
 
 class CloseDensity(Stage):
@@ -153,6 +152,8 @@ class Momentum(_KernelStage):
     def __init__(self, kernel, h, c0, alpha, beta, nu, gravity, walls, no_slip):
         super().__init__(kernel, h)
         self.c0, self.alpha, self.beta, self.nu = float(c0), float(alpha), float(beta), float(nu)
+        self._prho2 = np.zeros(0)  # per-row p / rho^2 and 1 / rho: scratch, grown as needed
+        self._irho = np.zeros(0)
         self.g = np.asarray(gravity, float)
         self.walls, self.wall_viscous = walls, bool(walls and no_slip)
         self.gathers = ("x", "v", "m", "rho", "p", "kind") + (("vw",) if walls else ())
@@ -169,9 +170,14 @@ class Momentum(_KernelStage):
 
     def run(self, s):
         st = s.state
+        rows = st.n_total
+        if self._prho2.shape[0] < rows:
+            self._prho2, self._irho = np.empty(2 * rows), np.empty(2 * rows)
+        wcsph.pressure_over_density2(st["rho"], st["p"], rows, self._prho2, self._irho)
         vw = st["vw"] if self.walls else st["v"]  # no walls: the kernel never reads it
-        wcsph.momentum(st["x"], st["v"], vw, st["m"], st["rho"], st["p"], st["kind"], s.nl.start, s.nl.nbr,
-                       *self.kargs, s.n, self.alpha, self.beta, self.c0, self.nu, self.wall_viscous, self.g, st["a"])
+        wcsph.momentum(st["x"], st["v"], vw, st["m"], st["rho"], self._prho2, self._irho, st["kind"], s.nl.start,
+                       s.nl.nbr, *self.kargs, s.n, self.alpha, self.beta, self.c0, self.nu, self.wall_viscous,
+                       self.g, st["a"])
 
 
 class NumberDensity(_KernelStage):

@@ -36,32 +36,25 @@ def density_summation(x, m, kind, start, nbr, code, dim, sigma, h, n, rho):
         rho[i] = fac * s
 
 
-@njit(cache=True, inline="always")
-def _hydrostatic_density_difference(eos, pH, rho0, c0, gamma):
-    """rho^H_j - rho^H_i for a hydrostatic pressure difference pH = rho0 g . (r_j - r_i)."""
-    if eos == EOS_LINEAR:
-        return pH / (c0 * c0)
-    B = rho0 * c0 * c0 / gamma
-    base = 1.0 + pH / B
-    if base <= 0.0:
-        return -rho0
-    return rho0 * (base ** (1.0 / gamma) - 1.0)
-
-
 @njit(cache=True, parallel=True)
 def continuity(x, v, m, rho, kind, start, nbr, code, dim, sigma, h, n,
-               delta, c0, rho0, eos, gamma, gravity, drho):
+               delta, c0, rho0, gravity, drho):
     """d rho_i / dt = sum_j m_j (v_i - v_j) . grad_i W_ij  [+ delta-SPH diffusion]  (fluid rows).
 
     With delta > 0, the density diffusion of Molteni & Colagrossi (2009) with the hydrostatic
     correction of Fourtakas et al. (2019), on fluid-fluid pairs:
         + delta h c0 sum_j 2 (rho_j - rho_i - rho^H_ji) (r_ji . grad_i W_ij) / (r^2 + eta^2) V_j
-    where rho^H_ji is the density difference hydrostatic equilibrium needs between j and i, so a
-    fluid at rest under gravity is not diffused away from equilibrium.
+    where rho^H_ji = rho0 g . (r_j - r_i) / c0^2 is the density difference hydrostatic equilibrium
+    needs between j and i, so a fluid at rest under gravity is not diffused away from it. (For
+    the Tait EOS the exact difference rho0 [(1 + rho0 g . r_ji / B)^(1/gamma) - 1] differs from
+    this by about (gamma - 1) g r / (2 c0^2) of itself over a kernel's reach -- 1e-3 of rho^H,
+    1e-7 rho0, in the bundled dam break -- and would cost a pow per pair.)
     """
     fac = sigma / h ** (dim + 1)
+    inv_h = 1.0 / h
     eta2 = 0.01 * h * h
     dch = delta * h * c0
+    hydro = rho0 / (c0 * c0)
     for i in prange(n):
         if kind[i] != FLUID:
             continue
@@ -71,23 +64,21 @@ def continuity(x, v, m, rho, kind, start, nbr, code, dim, sigma, h, n,
             j = nbr[k]
             r2 = 0.0
             vr = 0.0
+            gr = 0.0  # g . (r_j - r_i)
             for d in range(dim):
                 dx = x[i, d] - x[j, d]
                 r2 += dx * dx
                 vr += (v[i, d] - v[j, d]) * dx
+                gr -= gravity[d] * dx
             if r2 == 0.0:
                 continue
             r = np.sqrt(r2)
-            dw = fac * shape_slope(code, dim, r / h)  # W'(r) < 0
+            dw = fac * shape_slope(code, dim, r * inv_h)  # W'(r) < 0
             s += m[j] * vr * dw / r
             if dch > 0.0 and kind[j] == FLUID:
-                gr = 0.0  # g . (r_j - r_i)
-                for d in range(dim):
-                    gr -= gravity[d] * (x[i, d] - x[j, d])
-                rhoH = _hydrostatic_density_difference(eos, rho0 * gr, rho0, c0, gamma)
                 # r_ji . grad_i W_ij = -r W'(r)
-                diff += 2.0 * (rho[j] - rho[i] - rhoH) * (-r * dw) / (r2 + eta2) * m[j] / rho[j]
-        drho[i] = s + dch * diff
+                diff += (rho[j] - rho[i] - hydro * gr) * (-r * dw) / (r2 + eta2) * (m[j] / rho[j])
+        drho[i] = s + 2.0 * dch * diff
 
 
 @njit(cache=True, parallel=True)
@@ -96,13 +87,20 @@ def equation_of_state(rho, kind, n, eos, rho0, c0, gamma, p_background, p):
     Tait p = B ((rho / rho0)^gamma - 1) with B = rho0 c0^2 / gamma; plus a background pressure."""
     c2 = c0 * c0
     B = rho0 * c2 / gamma
+    seven = gamma == 7.0  # water's exponent: x^7 by three multiplications instead of a pow
     for i in prange(n):
         if kind[i] != FLUID:
             continue
         if eos == EOS_LINEAR:
             p[i] = c2 * (rho[i] - rho0) + p_background
         else:
-            p[i] = B * ((rho[i] / rho0) ** gamma - 1.0) + p_background
+            r = rho[i] / rho0
+            if seven:
+                r2 = r * r
+                rg = r2 * r2 * r2 * r
+            else:
+                rg = r**gamma
+            p[i] = B * (rg - 1.0) + p_background
 
 
 @njit(cache=True, inline="always")
@@ -173,7 +171,15 @@ def wall_state(x, v, rho, p, kind, start, nbr, code, dim, sigma, h, n, gravity,
 
 
 @njit(cache=True, parallel=True)
-def momentum(x, v, vw, m, rho, p, kind, start, nbr, code, dim, sigma, h, n,
+def pressure_over_density2(rho, p, n, out_prho2, out_irho):
+    """Per-row p / rho^2 and 1 / rho (rows [0, n)): the pair loop then divides once per pair."""
+    for i in prange(n):
+        out_irho[i] = 1.0 / rho[i]
+        out_prho2[i] = p[i] * out_irho[i] * out_irho[i]
+
+
+@njit(cache=True, parallel=True)
+def momentum(x, v, vw, m, rho, prho2, irho, kind, start, nbr, code, dim, sigma, h, n,
              alpha, beta, c0, nu, wall_viscous, gravity, a):
     """dv_i/dt for fluid rows (the course notes' symmetric pressure force, plus viscosity):
 
@@ -185,54 +191,67 @@ def momentum(x, v, vw, m, rho, p, kind, start, nbr, code, dim, sigma, h, n,
     Pi_ij = (-alpha c0 mu_ij + beta mu_ij^2) / rho_bar_ij when v_ij . r_ij < 0, else 0, with
     mu_ij = h v_ij . r_ij / (r^2 + eta^2) (Monaghan 1992). For a wall neighbour j the viscous
     terms use its wall velocity vw_j (no-slip), or are left out (``wall_viscous`` False:
-    free-slip, Adami 2012).
+    free-slip, Adami 2012). ``prho2`` = p / rho^2 and ``irho`` = 1 / rho per row
+    (:func:`pressure_over_density2`).
     """
     fac = sigma / h ** (dim + 1)
+    inv_h = 1.0 / h
     eta2 = 0.01 * h * h
     for i in prange(n):
         if kind[i] != FLUID:
             continue
-        a0 = 0.0  # scalar accumulators: an array per particle would allocate in the hot loop
+        # scalar accumulators and components: an array per particle would allocate in the hot loop
+        a0 = 0.0
         a1 = 0.0
         a2 = 0.0
-        pi = p[i] / (rho[i] * rho[i])
+        pi = prho2[i]
+        xi0 = x[i, 0]
+        vi0 = v[i, 0]
+        xi1 = x[i, 1] if dim > 1 else 0.0
+        vi1 = v[i, 1] if dim > 1 else 0.0
+        xi2 = x[i, 2] if dim > 2 else 0.0
+        vi2 = v[i, 2] if dim > 2 else 0.0
         for k in range(start[i], start[i + 1]):
             j = nbr[k]
-            r2 = 0.0
-            for d in range(dim):
-                dx = x[i, d] - x[j, d]
-                r2 += dx * dx
+            d0 = xi0 - x[j, 0]
+            r2 = d0 * d0
+            d1 = 0.0
+            d2 = 0.0
+            if dim > 1:
+                d1 = xi1 - x[j, 1]
+                r2 += d1 * d1
+            if dim > 2:
+                d2 = xi2 - x[j, 2]
+                r2 += d2 * d2
             if r2 == 0.0:
                 continue
             r = np.sqrt(r2)
-            gw = fac * shape_slope(code, dim, r / h) / r  # grad_i W_ij = gw r_ij
-            pij = pi + p[j] / (rho[j] * rho[j])
+            gw = fac * shape_slope(code, dim, r * inv_h) / r  # grad_i W_ij = gw r_ij
+            pij = pi + prho2[j]
             wall = kind[j] != FLUID
             visc = 0.0
-            v0 = 0.0  # v_ij, with the wall velocity for a wall neighbour
-            v1 = 0.0
-            v2 = 0.0
+            w0 = 0.0  # v_ij, with the wall velocity for a wall neighbour
+            w1 = 0.0
+            w2 = 0.0
             if not wall or wall_viscous:
                 vv = vw if wall else v
-                v0 = v[i, 0] - vv[j, 0]
-                vr = v0 * (x[i, 0] - x[j, 0])
+                w0 = vi0 - vv[j, 0]
+                vr = w0 * d0
                 if dim > 1:
-                    v1 = v[i, 1] - vv[j, 1]
-                    vr += v1 * (x[i, 1] - x[j, 1])
+                    w1 = vi1 - vv[j, 1]
+                    vr += w1 * d1
                 if dim > 2:
-                    v2 = v[i, 2] - vv[j, 2]
-                    vr += v2 * (x[i, 2] - x[j, 2])
+                    w2 = vi2 - vv[j, 2]
+                    vr += w2 * d2
                 if alpha > 0.0 and vr < 0.0:
                     mu = h * vr / (r2 + eta2)
                     pij += (-alpha * c0 * mu + beta * mu * mu) / (0.5 * (rho[i] + rho[j]))
                 if nu > 0.0:
-                    visc = m[j] * nu * (rho[i] + rho[j]) / (rho[i] * rho[j]) * gw * r2 / (r2 + eta2)
+                    visc = m[j] * nu * (irho[i] + irho[j]) * gw * r2 / (r2 + eta2)
             s = -m[j] * pij * gw
-            a0 += s * (x[i, 0] - x[j, 0]) + visc * v0
-            if dim > 1:
-                a1 += s * (x[i, 1] - x[j, 1]) + visc * v1
-            if dim > 2:
-                a2 += s * (x[i, 2] - x[j, 2]) + visc * v2
+            a0 += s * d0 + visc * w0
+            a1 += s * d1 + visc * w1
+            a2 += s * d2 + visc * w2
         a[i, 0] = a0 + gravity[0]
         if dim > 1:
             a[i, 1] = a1 + gravity[1]

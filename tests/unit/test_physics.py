@@ -58,7 +58,7 @@ def test_continuity_with_delta_sph_matches_brute_force():
     delta, c0, rho0, gamma = 0.1, 30.0, 1000.0, 7.0
     out = np.zeros(len(c["x"]))
     wcsph.continuity(c["x"], c["v"], c["m"], c["rho"], c["kind"], nl.start, nl.nbr, k.code, 2, k.sigma, h,
-                     len(out), delta, c0, rho0, wcsph.EOS_TAIT, gamma, G, out)
+                     len(out), delta, c0, rho0, G, out)
     rij, r, _, dw = pairs(c["x"], k, h)
     with np.errstate(invalid="ignore", divide="ignore"):
         gradw = np.where(r[..., None] > 0, dw[..., None] * rij / r[..., None], 0.0)
@@ -66,8 +66,11 @@ def test_continuity_with_delta_sph_matches_brute_force():
     ref = (c["m"][None, :] * (vij * gradw).sum(axis=2)).sum(axis=1)
     # delta-SPH on fluid-fluid pairs, with the hydrostatic density difference
     pH = rho0 * (-(rij * G).sum(axis=2))                      # rho0 g . (r_j - r_i)
-    B = rho0 * c0**2 / gamma
-    rhoH = rho0 * ((1 + pH / B) ** (1 / gamma) - 1)
+    rhoH = pH / c0**2                                          # linearised hydrostatic difference
+    exact = rho0 * ((1 + pH * gamma / (rho0 * c0**2)) ** (1 / gamma) - 1)   # Tait's
+    near = (r < k.support(h)) & (r > 0)
+    bound = 1.1 * (gamma - 1) * np.linalg.norm(G) * k.support(h) / (2 * c0**2)  # first order, +10 %
+    assert np.all(np.abs(exact - rhoH)[near] <= bound * np.abs(rhoH)[near] + 1e-15)
     psi = 2 * (c["rho"][None, :] - c["rho"][:, None] - rhoH) * (-r * dw) / (r**2 + 0.01 * h * h)
     ff = (c["kind"][:, None] == FLUID) & (c["kind"][None, :] == FLUID) & (r > 0)
     ref += delta * h * c0 * np.where(ff, psi * (c["m"] / c["rho"])[None, :], 0.0).sum(axis=1)
@@ -81,8 +84,8 @@ def test_momentum_matches_brute_force(no_slip):
     nl = nlist(c, k, h)
     alpha, beta, c0, nu = 0.1, 0.05, 30.0, 1e-3
     a = np.zeros_like(c["x"])
-    wcsph.momentum(c["x"], c["v"], c["vw"], c["m"], c["rho"], c["p"], c["kind"], nl.start, nl.nbr, k.code, 2,
-                   k.sigma, h, len(a), alpha, beta, c0, nu, no_slip, G, a)
+    wcsph.momentum(c["x"], c["v"], c["vw"], c["m"], c["rho"], c["p"] / c["rho"] ** 2, 1 / c["rho"], c["kind"],
+                   nl.start, nl.nbr, k.code, 2, k.sigma, h, len(a), alpha, beta, c0, nu, no_slip, G, a)
     rij, r, _, dw = pairs(c["x"], k, h)
     with np.errstate(invalid="ignore", divide="ignore"):
         gradw = np.where(r[..., None] > 0, dw[..., None] * rij / r[..., None], 0.0)
@@ -109,8 +112,8 @@ def test_pair_forces_conserve_momentum_to_round_off():
     c, k, h = cloud(walls=0), get_kernel("wendland_c2", 2), 0.06
     nl = nlist(c, k, h)
     a = np.zeros_like(c["x"])
-    wcsph.momentum(c["x"], c["v"], c["v"], c["m"], c["rho"], c["p"], c["kind"], nl.start, nl.nbr, k.code, 2,
-                   k.sigma, h, len(a), 0.1, 0.1, 30.0, 1e-3, False, np.zeros(2), a)
+    wcsph.momentum(c["x"], c["v"], c["v"], c["m"], c["rho"], c["p"] / c["rho"] ** 2, 1 / c["rho"], c["kind"],
+                   nl.start, nl.nbr, k.code, 2, k.sigma, h, len(a), 0.1, 0.1, 30.0, 1e-3, False, np.zeros(2), a)
     total = (c["m"][:, None] * a).sum(axis=0)
     scale = np.abs(c["m"][:, None] * a).sum(axis=0)
     assert np.all(np.abs(total) < 1e-13 * scale), (total, scale)

@@ -1,0 +1,105 @@
+"""Throughput of the whole WCSPH step: particle-steps per second per core, and where time goes.
+
+    .venv/bin/python benchmarks/throughput.py [--case dam_break_2d] [--resolution 142]
+        [--steps 100] [--repeats 3] [--set KEY=VALUE ...] [--json FILE]
+    mpirun -n 2 .venv/bin/python benchmarks/throughput.py ...     (per-rank figures, summed)
+
+Each repeat runs ``--steps`` steps on an already flowing state (a warm-up run first settles
+the flow and loads numba's cache, so compilation never counts), timed per stage. The best
+repeat is reported: on a shared machine the minimum is the figure least disturbed by others.
+Not a test: nothing here asserts on time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import sys
+import time
+
+import numba
+from mpi4py import MPI
+
+from sph_mpi.case import load_case
+from sph_mpi.driver import Simulation
+
+
+def measure(case_name, resolution, steps, repeats, sets, warmup=50, threads=1, comm=MPI.COMM_WORLD):
+    numba.set_num_threads(threads)
+    case = load_case(case_name, [f"resolution={resolution}", "output.every=null", *sets])
+    sim = Simulation(case, comm, None)
+    t0 = time.perf_counter()
+    sim.initialise()
+    setup = time.perf_counter() - t0
+    sim.run(max_steps=warmup)
+    best = None
+    for _ in range(repeats):
+        sim.timers.clear()
+        comm.Barrier()
+        t = time.perf_counter()
+        sim.run(max_steps=steps)
+        comm.Barrier()
+        elapsed = time.perf_counter() - t
+        if best is None or elapsed < best[0]:
+            best = (elapsed, dict(sim.timers))
+    elapsed, timers = best
+    n_total = sim.counts["fluid"] + sim.counts["wall"]
+    per_stage = {k: comm.allreduce(v, op=MPI.MAX) / steps for k, v in timers.items() if k != "stepping"}
+    pairs = comm.allreduce(sim.nl.pairs)
+    rss = comm.allreduce(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
+    return {
+        "case": case_name, "resolution": resolution, "ranks": comm.size, "threads": threads,
+        "particles": n_total, "fluid_particles": sim.counts["fluid"], "steps": steps,
+        "seconds_per_step": elapsed / steps,
+        "particle_steps_per_second": n_total * steps / elapsed,
+        "particle_steps_per_second_per_core": n_total * steps / elapsed / (comm.size * threads),
+        "fluid_particle_steps_per_second": sim.counts["fluid"] * steps / elapsed,
+        "neighbour_pairs_per_second": pairs * steps / elapsed,
+        "pairs_per_particle": pairs / n_total,
+        "stage_seconds_per_step": per_stage,
+        "setup_seconds": setup,
+        "peak_rss_bytes_per_particle": rss / n_total,
+        "state_bytes_per_particle": comm.allreduce(sim.state.nbytes()) / n_total,
+        "ghost_fraction": comm.allreduce(sim.state.n_ghost) / n_total,
+        "load_imbalance": sim.imbalance,
+    }
+
+
+def report(r) -> str:
+    lines = [f"{r['case']} resolution {r['resolution']}: {r['particles']} particles ({r['fluid_particles']} fluid) "
+             f"on {r['ranks']} rank(s) x {r['threads']} thread(s)",
+             f"  {r['particle_steps_per_second']:.3e} particle-steps/s  ({r['particle_steps_per_second_per_core']:.3e} "
+             f"per core; fluid {r['fluid_particle_steps_per_second']:.3e}); "
+             f"{r['neighbour_pairs_per_second']:.3e} neighbour pairs/s, {r['pairs_per_particle']:.1f} per particle",
+             f"  {1e3 * r['seconds_per_step']:.2f} ms per step; memory: state {r['state_bytes_per_particle']:.0f} "
+             f"B/particle, peak RSS {r['peak_rss_bytes_per_particle']:.0f} B/particle; ghosts "
+             f"{100 * r['ghost_fraction']:.1f}%"]
+    total = r["seconds_per_step"]
+    for k, v in sorted(r["stage_seconds_per_step"].items(), key=lambda kv: -kv[1]):
+        if k != "setup":
+            lines.append(f"    {k:22s} {1e3 * v:8.3f} ms  {100 * v / total:5.1f}%")
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--case", default="dam_break_2d")
+    p.add_argument("--resolution", type=int, default=142, help="dam break: 142 gives 40,328 fluid particles")
+    p.add_argument("--steps", type=int, default=100)
+    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--threads", type=int, default=1)
+    p.add_argument("--set", action="append", default=[])
+    p.add_argument("--json", help="also write the result here")
+    a = p.parse_args(argv)
+    r = measure(a.case, a.resolution, a.steps, a.repeats, a.set, threads=a.threads)
+    if MPI.COMM_WORLD.rank == 0:
+        print(report(r))
+        if a.json:
+            with open(a.json, "w") as f:
+                json.dump(r, f, indent=2)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
