@@ -6,7 +6,7 @@ interaction radius.
     domain = Domain(lo, hi, periodic)
     dec = Decomposition(comm, domain)
     dec.partition(x, weights)                 # collective: RCB boxes, one per rank
-    rows = dec.migrate(arrays, x_name)        # rows to the rank whose box holds them
+    rows = dec.migrate(arrays, x_name)        # rows to the rank whose box holds them (None: unchanged)
     plan = dec.halo_plan(x, n_owned, radius)  # who needs which rows as ghosts
     plan.exchange(arrays, shifted=x_name)     # replayed for any fields, any number of times
 """
@@ -38,8 +38,10 @@ class Decomposition:
     def owners(self, x: np.ndarray) -> np.ndarray:
         return self.tree.owner(x)
 
-    def migrate(self, arrays: dict[str, np.ndarray], position: str) -> dict[str, np.ndarray]:
-        """Collective: every row goes to the rank whose box holds ``arrays[position]``."""
+    def migrate(self, arrays: dict[str, np.ndarray], position: str) -> dict[str, np.ndarray] | None:
+        """Collective: every row goes to the rank whose box holds ``arrays[position]``.
+
+        Returns the new rows, or None when this rank's rows are unchanged."""
         return migrate(self.comm, self.owners(arrays[position]), arrays)
 
     def halo_plan(self, x: np.ndarray, n_owned: int, radius: float) -> HaloPlan:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 from mpi4py import MPI
 from mpi4py.util.dtlib import from_numpy_dtype
+from numba import njit
 
 from .domain import Domain
 from .rcb import RCBTree
@@ -25,8 +26,9 @@ def _row_width(a: np.ndarray) -> int:
     return int(np.prod(a.shape[1:], dtype=np.int64))
 
 
-def migrate(comm, dest: np.ndarray, arrays: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """Send row i of every array to rank ``dest[i]``; returns this rank's new rows.
+def migrate(comm, dest: np.ndarray, arrays: dict[str, np.ndarray]) -> dict[str, np.ndarray] | None:
+    """Send row i of every array to rank ``dest[i]``; returns this rank's new rows, or None when
+    no row leaves or arrives here (the rows stay as they are: nothing is copied).
 
     Rows that stay keep their order and come first, then the received rows by source rank.
     Collective: every rank calls it with the same field names.
@@ -35,12 +37,14 @@ def migrate(comm, dest: np.ndarray, arrays: dict[str, np.ndarray]) -> dict[str, 
     n = len(dest)
     stay = dest == me
     if P == 1:
-        return {k: a[:n][stay] for k, a in arrays.items()} if not stay.all() else {k: a[:n] for k, a in arrays.items()}
+        return None if stay.all() else {k: a[:n][stay] for k, a in arrays.items()}
     leave = np.flatnonzero(~stay)
     order = leave[np.argsort(dest[leave], kind="stable")]
     send_counts = np.bincount(dest[leave], minlength=P).astype(np.int64)
     recv_counts = np.empty(P, np.int64)
     comm.Alltoall(send_counts, recv_counts)
+    if not leave.size and not recv_counts.any():
+        return None
     send_off = np.concatenate([[0], np.cumsum(send_counts)])
     recv_off = np.concatenate([[0], np.cumsum(recv_counts)])
     n_keep = int(stay.sum())
@@ -66,6 +70,45 @@ def migrate(comm, dest: np.ndarray, arrays: dict[str, np.ndarray]) -> dict[str, 
     return out
 
 
+@njit(cache=True)
+def _select_ghost_rows(x, lo, hi, shift):
+    """Rows whose position + shift[c] lies strictly inside (lo[c], hi[c]), for every candidate c.
+
+    Returns (rows, candidate) ordered by candidate, then by row: one pass to count, one to fill.
+    """
+    n, dim = x.shape
+    nc = lo.shape[0]
+    counts = np.zeros(nc + 1, np.int64)
+    for i in range(n):
+        for c in range(nc):
+            inside = True
+            for d in range(dim):
+                y = x[i, d] + shift[c, d]
+                if not (y > lo[c, d] and y < hi[c, d]):
+                    inside = False
+                    break
+            if inside:
+                counts[c + 1] += 1
+    for c in range(nc):
+        counts[c + 1] += counts[c]
+    fill = counts[:-1].copy()
+    rows = np.empty(counts[nc], np.int64)
+    cand = np.empty(counts[nc], np.int64)
+    for i in range(n):
+        for c in range(nc):
+            inside = True
+            for d in range(dim):
+                y = x[i, d] + shift[c, d]
+                if not (y > lo[c, d] and y < hi[c, d]):
+                    inside = False
+                    break
+            if inside:
+                rows[fill[c]] = i
+                cand[fill[c]] = c
+                fill[c] += 1
+    return rows, cand
+
+
 class HaloPlan:
     """Who gets which of this rank's rows as ghosts, with which periodic shift.
 
@@ -88,27 +131,23 @@ class HaloPlan:
         if P == 1 and len(shifts) == 1:  # one rank, nothing periodic: nobody needs ghosts
             shifts = shifts[:0]
         mybox = tree.boxes[me]
-        # Boxes do not overlap, so only rows within `radius` of this box's faces can lie within
-        # `radius` of another box (or of a periodic image of this one): test just that band.
-        band = np.flatnonzero(np.any((x < mybox[0] + radius) | (x > mybox[1] - radius), axis=1))
-        xb = x[band]
-        send_rows, send_shift, send_rank = [], [], []
+        # The candidates: (rank r, shift s) pairs that can bring this box within `radius` of r's.
+        c_lo, c_hi, c_shift, c_rank = [], [], [], []
         for r in range(P):
             lo, hi = tree.boxes[r][0] - radius, tree.boxes[r][1] + radius
             for s in shifts:
                 if r == me and not s.any():
                     continue
-                # Only shifts that can bring my box next to r's box.
                 if np.any(mybox[0] + s >= hi) or np.any(mybox[1] + s <= lo):
                     continue
-                xs = xb + s
-                rows = band[np.all((xs > lo) & (xs < hi), axis=1)]
-                if rows.size:
-                    send_rows.append(rows)
-                    send_shift.append(np.broadcast_to(s, (rows.size, dim)))
-                    send_rank.append(np.full(rows.size, r, np.int64))
-        if send_rows:
-            rows, shift, rank = np.concatenate(send_rows), np.concatenate(send_shift), np.concatenate(send_rank)
+                c_lo.append(lo)
+                c_hi.append(hi)
+                c_shift.append(s)
+                c_rank.append(r)
+        if c_rank:
+            rows, cand = _select_ghost_rows(np.ascontiguousarray(x), np.array(c_lo), np.array(c_hi),
+                                            np.array(c_shift))
+            shift, rank = np.array(c_shift)[cand], np.array(c_rank, np.int64)[cand]
         else:
             rows, shift, rank = np.zeros(0, np.int64), np.zeros((0, dim)), np.zeros(0, np.int64)
         self_sel = rank == me

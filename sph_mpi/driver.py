@@ -127,7 +127,7 @@ class Simulation:
         self._total_weight = float(self.counts["fluid"] + self.wall_weight * self.counts["wall"])
         if self.comm.size > 1:  # the initial partition (not counted as a rebalance)
             self.dec.partition(rows["x"], self._weights(rows["kind"]))
-        rows = self.dec.migrate(rows, "x")
+        rows = self.dec.migrate(rows, "x") or rows
         self.state.set_owned(rows)
         if self.scheme.transport:
             transport_velocity(self.state["vt"], self.state["v"], self.state["at"], self.state["kind"],
@@ -152,7 +152,8 @@ class Simulation:
             self.rebalances += 1
             self._after_rebalance = True
         rows = self.dec.migrate(st.conserved_owned(), "x")
-        st.set_owned(rows)
+        if rows is not None:
+            st.set_owned(rows)
         t1 = time.perf_counter()
         tm["migrate"] += t1 - t0
         if reorder or self.step % REORDER_EVERY == 0:

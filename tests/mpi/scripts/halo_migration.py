@@ -27,7 +27,7 @@ rows = {"x": allx[mine].copy(), "id": allid[mine], "f": 1.5 * allid[mine], "kind
 
 dec = Decomposition(comm, domain)
 dec.partition(rows["x"], np.ones(len(rows["x"])))
-rows = dec.migrate(rows, "x")
+rows = dec.migrate(rows, "x") or rows
 # every row is in its owner's box, nothing was lost or duplicated
 assert np.all(dec.owners(rows["x"]) == comm.rank)
 ids = np.concatenate(comm.allgather(rows["id"]))
