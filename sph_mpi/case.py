@@ -162,6 +162,10 @@ OUTPUT = Section({
     "every": Spec("float", None, "snapshot interval in simulated time (s)", check=positive, nullable=True),
     "every_steps": Spec("int", None, "snapshot interval in steps", check=at_least(1), nullable=True),
     "fields": Spec("strs", None, "snapshot fields (default: every field the scene has)", nullable=True),
+    "checkpoint_every": Spec("int", None, "also write a checkpoint every this many steps (a checkpoint is "
+                             "always written when a run ends or is stopped)", check=at_least(1), nullable=True),
+    "checkpoints_kept": Spec("int", 2, "keep this many of the newest checkpoints; older ones are deleted",
+                             check=at_least(1)),
 })
 
 PARALLEL = Section({
@@ -457,3 +461,44 @@ def dump_case(case: dict) -> str:
 
 def dx_of(case: dict) -> float:
     return case["length"] / case["resolution"]
+
+
+# A restart continues the same trajectory: only these may differ from the checkpoint's case.
+RESTART_MAY_CHANGE = ("description", "output", "time.end", "parallel")
+
+
+def _drop(case: dict, path: str) -> None:
+    node = case
+    parts = path.split(".")
+    for p in parts[:-1]:
+        node = node.get(p, {})
+    node.pop(parts[-1], None)
+
+
+def _first_difference(a, b, path=""):
+    if isinstance(a, dict) and isinstance(b, dict):
+        for k in list(a) + [k for k in b if k not in a]:
+            d = _first_difference(a.get(k), b.get(k), f"{path}.{k}" if path else str(k))
+            if d:
+                return d
+        return None
+    if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
+        for i, (x, y) in enumerate(zip(a, b)):
+            d = _first_difference(x, y, f"{path}[{i}]")
+            if d:
+                return d
+        return None
+    return None if a == b else (path, a, b)
+
+
+def check_restart_compatible(saved: dict, given: dict) -> None:
+    """CaseError naming the first key, other than output, end time or parallel settings, that differs."""
+    a, b = copy.deepcopy(saved), copy.deepcopy(given)
+    for p in RESTART_MAY_CHANGE:
+        _drop(a, p)
+        _drop(b, p)
+    d = _first_difference(a, b)
+    if d:
+        key, old, new = d
+        raise CaseError(f"--restart: {key} is {new!r} here but {old!r} in the checkpoint; a restart continues "
+                        f"the same run, so only {', '.join(RESTART_MAY_CHANGE)} may change")

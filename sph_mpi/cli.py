@@ -1,6 +1,7 @@
 """The ``sph-mpi`` command.
 
     mpirun -n N sph-mpi CASE [--output DIR] [--steps N] [--set KEY=VALUE]... [--check]
+                             [--restart checkpoint_NNNNNN.h5]
     sph-mpi plot OUTPUT_DIR [--field F] [--step N] [--out FILE.png]
 
 CASE is a YAML file or the name of a bundled case (``sph-mpi --list`` shows them). Exit status:
@@ -11,6 +12,7 @@ key), 3 stopped by the instability watchdog.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from .errors import EXIT_CASE, CaseError, install_mpi_excepthook
@@ -39,6 +41,8 @@ def run_parser() -> argparse.ArgumentParser:
     p.add_argument("--steps", type=int, metavar="N", help="run N steps from where the run starts, then stop")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a case key, e.g. --set resolution=40 --set physics.viscosity.alpha=0.05")
+    p.add_argument("--restart", metavar="FILE",
+                   help="continue from a checkpoint (on any number of ranks); physics must not change")
     p.add_argument("--check", action="store_true",
                    help="validate the case and print the stages and fields the run would use; run nothing")
     p.add_argument("--threads", type=int, default=1, metavar="T",
@@ -106,21 +110,44 @@ def run_main(argv) -> int:
         raise CaseError(f"--steps must be >= 0, not {args.steps}")
 
     from .case import load_case
-    from .driver import Simulation
+    from .driver import Simulation, output_fields
     from .scheme import build_scheme
 
     case = load_case(args.case, args.set)
     if args.check:
-        _say(comm, *describe(case, build_scheme(case)))
+        scheme = build_scheme(case)
+        output_fields(case, scheme)
+        _say(comm, *describe(case, scheme))
         return 0
-    output = args.output or f"runs/{case['name']}"
+    if args.restart and not os.path.isfile(args.restart):
+        raise CaseError(f"--restart: no such file: {args.restart}")
+    output = args.output or (os.path.dirname(os.path.abspath(args.restart)) if args.restart
+                             else f"runs/{case['name']}")
     sim = Simulation(case, comm, output)
     if args.quiet:
         import logging
 
         logging.getLogger("sph_mpi").setLevel(logging.WARNING)
-    sim.initialise()
+    # A batch system's stop signal reaches every rank, not all at once: a rank whose run has
+    # already stopped (and checkpointed) must not be killed by its own copy arriving late.
+    import signal
+
+    from .driver import STOP_SIGNALS
+
+    def remember(signum, frame):  # before or after the stepping loop: recorded, acted on by all ranks
+        sim._signal_seen = int(signum)
+
+    for sig in STOP_SIGNALS:
+        signal.signal(sig, remember)
+    if args.restart:
+        sim.restore(args.restart)
+    else:
+        sim.initialise()
     s = sim.run(args.steps)
+    # The checkpoint and summary are written: a copy of the stop signal that is still on its way
+    # has nothing left to stop (and Python's own exit would restore the fatal default).
+    for sig in STOP_SIGNALS:
+        signal.signal(sig, signal.SIG_IGN)
     _say(comm, summary_paragraph(s, output))
     return 0
 

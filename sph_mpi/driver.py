@@ -7,7 +7,12 @@ One step (DESIGN.md section 3):
 
     kick(dt/2) -> drift(dt) -> wrap periodic -> [rebalance] -> migrate -> halo plan -> halo
     -> cell list -> neighbour list -> stages, with the halo refreshes the scheme planned
-    -> kick(dt/2) -> dt for the next step (one Allreduce MIN, which also carries the max load)
+    -> kick(dt/2) -> dt for the next step (one Allreduce MIN, which also carries the max load
+    and whether any rank has been asked to stop)
+
+A run ends at the case's end time, after ``--steps``, or on SIGTERM / SIGUSR1 / SIGINT (a batch
+system's time limit); every way writes a checkpoint: every conserved field plus t, step and the
+next dt. :meth:`Simulation.restore` continues from one on any number of ranks, bit for bit.
 """
 
 from __future__ import annotations
@@ -15,6 +20,8 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
+import signal
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -22,11 +29,13 @@ from pathlib import Path
 import numpy as np
 from mpi4py import MPI
 
-from .case import dump_case
+from .case import check_restart_compatible, dump_case, parse_yaml, validate
 from .decomposition import Decomposition, Domain
+from .errors import CaseError
 from .fields import FIELDS, FLUID, WALL, ParticleState
 from .integrator import drift, kick_scalar, kick_vector, max_speed_and_acceleration, stable_dt
-from .io import slab, write_snapshot
+from .io import SnapshotError, read_snapshot, slab, write_snapshot
+from .io.xdmf import SnapshotEntry, write_xdmf
 from .log import get_logger
 from .neighbours import CellGrid, NeighbourList, cell_order
 from .physics.tvf import transport_velocity
@@ -35,6 +44,7 @@ from .scheme import StepData, build_scheme
 log = get_logger("driver")
 
 REORDER_EVERY = 25  # steps between re-sorting owned rows by cell (locality only: results do not depend on it)
+STOP_SIGNALS = (signal.SIGTERM, signal.SIGUSR1, signal.SIGINT)
 
 
 class Simulation:
@@ -62,6 +72,11 @@ class Simulation:
         self.ghost_fraction = 0.0
         self.dt_limits: dict[str, int] = defaultdict(int)
         self.snapshots: list[str] = []
+        self.series: list[SnapshotEntry] = []      # what snapshots.xdmf describes
+        self.checkpoints: list[str] = []
+        self._signal_seen = 0   # set by the signal handler, on this rank only
+        self.stop_signal = 0    # the signal every rank has agreed on (in _next_dt's Allreduce)
+        self.status = "running"
         self._total_weight = 0.0
         par = case["parallel"]
         self.rebalance_threshold = par["rebalance_threshold"]
@@ -70,21 +85,7 @@ class Simulation:
 
     # ------------------------------------------------------------------ set-up
     def _output_fields(self) -> list[str]:
-        asked = self.case["output"]["fields"]
-        default = self.scheme.output_fields
-        if asked is None:
-            return default
-        by_dataset = {FIELDS[f].dataset: f for f in self.scheme.fields}
-        out = []
-        from .errors import CaseError
-
-        for name in asked:
-            f = by_dataset.get(name, name if name in self.scheme.fields else None)
-            if f is None:
-                raise CaseError(f"output.fields: this scene has no field {name!r} "
-                                f"(it has {', '.join(FIELDS[f].dataset for f in self.scheme.fields)})")
-            out.append(f)
-        return list(dict.fromkeys(["id"] + out))
+        return output_fields(self.case, self.scheme)
 
     def _weights(self, kind: np.ndarray) -> np.ndarray:
         return np.where(kind == WALL, self.wall_weight, 1.0)
@@ -120,15 +121,18 @@ class Simulation:
                 rows[f] = np.zeros((len(rho), dim) if FIELDS[f].vector else len(rho), dtype=FIELDS[f].dtype)
         return rows
 
-    def initialise(self) -> None:
-        """Build the initial particles, partition them, and evaluate the rates at t = 0."""
-        t0 = time.perf_counter()
-        rows = self._initial_rows()
+    def _distribute(self, rows: dict[str, np.ndarray]) -> None:
+        """Partition the given rows (any rows on any rank) and move each to its owner."""
         self._total_weight = float(self.counts["fluid"] + self.wall_weight * self.counts["wall"])
         if self.comm.size > 1:  # the initial partition (not counted as a rebalance)
             self.dec.partition(rows["x"], self._weights(rows["kind"]))
         rows = self.dec.migrate(rows, "x") or rows
         self.state.set_owned(rows)
+
+    def initialise(self) -> None:
+        """Build the initial particles, partition them, and evaluate the rates at t = 0."""
+        t0 = time.perf_counter()
+        self._distribute(self._initial_rows())
         if self.scheme.transport:
             transport_velocity(self.state["vt"], self.state["v"], self.state["at"], self.state["kind"],
                                self.state.n_owned, 0.0)
@@ -139,6 +143,35 @@ class Simulation:
         if self.output_dir is not None:
             self._prepare_output()
             self.write_snapshot()
+
+    def restore(self, path) -> None:
+        """Continue from a checkpoint, on however many ranks this run has.
+
+        Every rank reads a balanced slab of the file; the rows then go to their owners as at
+        start-up. The rates saved with the state (a, d rho/dt, ...) are used as they are, so
+        the next step is the step the interrupted run would have taken.
+        """
+        t0 = time.perf_counter()
+        try:
+            snap = read_snapshot(path, comm=self.comm)
+        except SnapshotError as exc:
+            raise CaseError(f"--restart: {exc}") from None
+        if not snap.attrs.get("checkpoint"):
+            raise CaseError(f"--restart: {path} is a snapshot, not a checkpoint (use checkpoint_*.h5)")
+        check_restart_compatible(validate(parse_yaml(snap.attrs["case"], str(path))), self.case)
+        by_dataset = {FIELDS[f].dataset: f for f in self.state.conserved}
+        rows = {by_dataset[k]: v for k, v in snap.fields.items() if k in by_dataset}
+        missing = set(self.state.conserved) - set(rows)
+        if missing:
+            raise CaseError(f"--restart: {path} lacks {', '.join(FIELDS[f].dataset for f in sorted(missing))}")
+        nwall = int((rows["kind"] == WALL).sum())
+        self.counts = {"fluid": self.comm.allreduce(len(rows["kind"]) - nwall), "wall": self.comm.allreduce(nwall)}
+        self.t, self.step, self.dt = float(snap.attrs["time"]), int(snap.attrs["step"]), float(snap.attrs["dt"])
+        self._distribute(rows)
+        self.timers["setup"] += time.perf_counter() - t0
+        if self.output_dir is not None:
+            self._prepare_output()
+            self._rebuild_series()
 
     # ------------------------------------------------------------------ stepping
     def _exchange(self, reorder: bool = False) -> None:
@@ -189,10 +222,11 @@ class Simulation:
         limits = stable_dt(sch.h, sch.c0, vmax, amax, sch.nu, sch.cfl)
         local_dt = min(limits.values()) if sch.dt_fixed is None else sch.dt_fixed
         load = float(self._weights(st.owned("kind")).sum())
-        buf = np.array([local_dt, -load])
+        buf = np.array([local_dt, -load, -float(self._signal_seen)])
         if self.comm.size > 1:
             self.comm.Allreduce(MPI.IN_PLACE, buf, op=MPI.MIN)
         dt, max_load = float(buf[0]), -float(buf[1])
+        self.stop_signal = int(-buf[2])  # a signal seen by any rank stops every rank at this step
         self.imbalance = max_load / (self._total_weight / self.comm.size) if self._total_weight else 1.0
         if getattr(self, "_after_rebalance", False):
             self.max_imbalance_after_rebalance = max(self.max_imbalance_after_rebalance, self.imbalance)
@@ -230,36 +264,57 @@ class Simulation:
 
     # ------------------------------------------------------------------ the run
     def run(self, max_steps: int | None = None) -> dict:
-        """Step to the case's end time (or ``max_steps`` more steps); returns the summary.
-
-        Call :meth:`initialise` first.
-        """
+        """Step to the case's end time (or ``max_steps`` more steps, or a stop signal); returns
+        the summary. Call :meth:`initialise` or :meth:`restore` first."""
         t_end = self.case["time"]["end"]
         out = self.case["output"]
         start_step, t_start = self.step, time.perf_counter()
         next_out = self._next_output_time()
         last_report = t_start
         stop_step = None if max_steps is None else self.step + max_steps
-        while self.t < t_end * (1 - 1e-12) and (stop_step is None or self.step < stop_step):
-            dt = min(self.dt, t_end - self.t) if self.scheme.dt_fixed is None else self.dt
-            self.advance(dt)
-            write = False
-            if out["every_steps"] is not None:
-                write = self.step % out["every_steps"] == 0
-            elif out["every"] is not None and self.t >= next_out * (1 - 1e-12):
-                write = True
-                next_out = self._next_output_time()
-            if write and self.output_dir is not None:
-                self.write_snapshot()
-            now = time.perf_counter()
-            if now - last_report > 5.0:
-                last_report = now
-                self._progress(start_step, t_start, t_end, stop_step)
-        stepping = time.perf_counter() - t_start
-        self.timers["stepping"] += stepping
-        if self.output_dir is not None and (not self.snapshots or not self.snapshots[-1].endswith(f"{self.step:06d}.h5")):
-            self.write_snapshot()
-        return self.summary(self.step - start_step, stepping)
+        previous = {sig: signal.signal(sig, self._on_signal) for sig in STOP_SIGNALS}
+        try:
+            while self.t < t_end * (1 - 1e-12) and (stop_step is None or self.step < stop_step):
+                if self.stop_signal:
+                    break
+                dt = min(self.dt, t_end - self.t) if self.scheme.dt_fixed is None else self.dt
+                self.advance(dt)
+                if self.output_dir is not None:
+                    write = False
+                    if out["every_steps"] is not None:
+                        write = self.step % out["every_steps"] == 0
+                    elif out["every"] is not None and self.t >= next_out * (1 - 1e-12):
+                        write = True
+                        next_out = self._next_output_time()
+                    if write:
+                        self.write_snapshot()
+                    if out["checkpoint_every"] and self.step % out["checkpoint_every"] == 0:
+                        self.write_checkpoint()
+                now = time.perf_counter()
+                if now - last_report > 5.0:
+                    last_report = now
+                    self._progress(start_step, t_start, t_end, stop_step)
+            stepping = time.perf_counter() - t_start
+            self.timers["stepping"] += stepping
+            if self.stop_signal:
+                self.status = f"interrupted by {signal.Signals(self.stop_signal).name}"
+                log.warning(f"{self.status} at step {self.step}, t = {self.t:.6g} s: writing a checkpoint")
+            else:
+                self.status = "completed" if self.t >= t_end * (1 - 1e-12) else "stopped after --steps"
+            if self.output_dir is not None:
+                if not self.snapshots or not self.snapshots[-1].endswith(f"{self.step:06d}.h5"):
+                    self.write_snapshot()
+                self.write_checkpoint()
+            return self.summary(self.step - start_step, stepping, self.status)
+        finally:
+            # Only now: the same signal reaches every rank, some after the others have stopped.
+            for sig, handler in previous.items():
+                signal.signal(sig, handler)
+
+    def _on_signal(self, signum, frame) -> None:
+        # Only a flag: the ranks agree on it in the next step's Allreduce and stop together
+        # after that step. Acting on it here, on one rank, would strand the others.
+        self._signal_seen = int(signum)
 
     def _next_output_time(self) -> float:
         every = self.case["output"]["every"]
@@ -291,13 +346,56 @@ class Simulation:
     def write_snapshot(self) -> str:
         t0 = time.perf_counter()
         path = self.output_dir / f"snapshot_{self.step:06d}.h5"
-        write_snapshot(self.comm, path, self.snapshot_fields(), step=self.step, time=self.t,
-                       dim=self.case["dim"], attrs={"case": dump_case(self.case)})
+        fields = self.snapshot_fields()
+        write_snapshot(self.comm, path, fields, step=self.step, time=self.t, dim=self.case["dim"],
+                       attrs={"case": dump_case(self.case)})
         self.snapshots.append(str(path))
+        self._add_to_series(path, fields)
         self.timers["output"] += time.perf_counter() - t0
         return str(path)
 
-    def summary(self, steps: int, stepping_seconds: float, status: str = "completed") -> dict:
+    def _add_to_series(self, path, fields) -> None:
+        rows = self.counts["fluid"] + self.counts["wall"]
+        entry = SnapshotEntry(os.path.basename(path), self.t, self.step, rows,
+                              {k: (a.shape[1:], a.dtype.str) for k, a in fields.items()})
+        self.series = [e for e in self.series if e.step != self.step] + [entry]
+        if self.comm.rank == 0:
+            write_xdmf(self.output_dir / "snapshots.xdmf", self.series, self.case["dim"])
+
+    def _rebuild_series(self) -> None:
+        """After a restart: the snapshots already in the folder up to the restart step."""
+        entries = []
+        if self.comm.rank == 0:
+            for fn in sorted(self.output_dir.glob("snapshot_*.h5")):
+                step = int(re.findall(r"(\d+)", fn.name)[0])
+                if step > self.step:
+                    continue  # written after the checkpoint: the continued run writes it again
+                s = read_snapshot(fn)
+                entries.append(SnapshotEntry(fn.name, s.time, s.step, s.total,
+                                             {k: (a.shape[1:], a.dtype.str) for k, a in s.fields.items()}))
+        self.series = self.comm.bcast(entries)
+        self.snapshots = [str(self.output_dir / e.file) for e in self.series]
+        if self.comm.rank == 0 and self.series:
+            write_xdmf(self.output_dir / "snapshots.xdmf", self.series, self.case["dim"])
+
+    def write_checkpoint(self) -> str:
+        """Every conserved field and the integrator state; the oldest beyond ``checkpoints_kept`` go."""
+        t0 = time.perf_counter()
+        path = self.output_dir / f"checkpoint_{self.step:06d}.h5"
+        fields = {FIELDS[f].dataset: self.state.owned(f) for f in self.state.conserved}
+        write_snapshot(self.comm, path, fields, step=self.step, time=self.t, dim=self.case["dim"],
+                       attrs={"case": dump_case(self.case), "checkpoint": 1, "dt": self.dt})
+        self.checkpoints = [c for c in self.checkpoints if c != str(path)] + [str(path)]
+        keep = self.case["output"]["checkpoints_kept"]
+        if self.comm.rank == 0:
+            for old in self.checkpoints[:-keep]:
+                if os.path.exists(old):
+                    os.remove(old)
+        self.checkpoints = self.checkpoints[-keep:]
+        self.timers["output"] += time.perf_counter() - t0
+        return str(path)
+
+    def summary(self, steps: int, stepping_seconds: float, status: str) -> dict:
         n = self.counts["fluid"] + self.counts["wall"]
         timers = {k: self.comm.allreduce(v, op=MPI.MAX) if self.comm.size > 1 else v
                   for k, v in sorted(self.timers.items())}
@@ -327,7 +425,24 @@ class Simulation:
             "dt_limited_by": dict(self.dt_limits),
             "stage_seconds": timers,
             "snapshots": [os.path.basename(p) for p in self.snapshots],
+            "checkpoints": [os.path.basename(p) for p in self.checkpoints],
         }
         if self.output_dir is not None and self.comm.rank == 0:
             (self.output_dir / "summary.json").write_text(json.dumps(s, indent=2) + "\n")
         return s
+
+
+def output_fields(case: dict, scheme) -> list[str]:
+    """The fields a run writes into its snapshots (``output.fields``, or the scene's default)."""
+    asked = case["output"]["fields"]
+    if asked is None:
+        return scheme.output_fields
+    by_dataset = {FIELDS[f].dataset: f for f in scheme.fields}
+    out = []
+    for name in asked:
+        f = by_dataset.get(name, name if name in scheme.fields else None)
+        if f is None:
+            raise CaseError(f"output.fields: this scene has no field {name!r} "
+                            f"(it has {', '.join(FIELDS[f].dataset for f in scheme.fields)})")
+        out.append(f)
+    return list(dict.fromkeys(["id"] + out))

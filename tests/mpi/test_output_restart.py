@@ -1,0 +1,188 @@
+"""Snapshots people can open and runs that survive: XDMF, checkpoints, restart, signals, crashes."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+
+import h5py
+import numpy as np
+import pytest
+from conftest import ROOT, run_cli
+
+from sph_mpi.io import read_snapshot
+
+pytestmark = pytest.mark.mpi
+SMALL = ["--set", "resolution=16"]
+
+
+def sorted_fields(path):
+    s = read_snapshot(path)
+    o = np.argsort(s.fields["id"])
+    return s, {k: v[o] for k, v in s.fields.items()}
+
+
+@pytest.mark.parametrize("case,dim", [("dam_break_2d", 2), ("dam_break_3d", 3)])
+def test_xdmf_describes_every_snapshot_and_dataset(tmp_path, case, dim):
+    out = tmp_path / "run"
+    run_cli(2, case, "--set", "resolution=8" if dim == 3 else "resolution=12", "--steps", "30", "--set",
+            "output.every=null", "--set", "output.every_steps=10", "--output", out, "-q")
+    snaps = sorted(out.glob("snapshot_*.h5"))
+    assert [p.name for p in snaps] == [f"snapshot_{s:06d}.h5" for s in (0, 10, 20, 30)]
+    assert not list(out.glob("*.tmp"))
+    root = ET.parse(out / "snapshots.xdmf").getroot()
+    grids = root.findall("./Domain/Grid/Grid")
+    assert len(grids) == len(snaps)
+    for grid in grids:
+        items = grid.findall(".//DataItem")
+        topo = grid.find("Topology")
+        assert topo.get("TopologyType") == "Polyvertex"
+        assert grid.find("Geometry").get("GeometryType") == ("XY" if dim == 2 else "XYZ")
+        names = set()
+        for item in items:
+            file, dset = item.text.strip().split(":")
+            with h5py.File(out / file, "r") as f:
+                d = f[dset]
+                assert tuple(int(v) for v in item.get("Dimensions").split()) == d.shape, dset
+                assert int(topo.get("NumberOfElements")) == d.shape[0]
+                assert float(grid.find("Time").get("Value")) == f.attrs["time"]
+            names.add(dset.split("/")[-1])
+        with h5py.File(out / items[0].text.split(":")[0], "r") as f:
+            assert names == set(f["particles"])  # every stored field is an attribute or the geometry
+
+
+def test_restart_on_another_rank_count_is_bitwise(tmp_path):
+    """2 ranks for 40 steps == 2 ranks for 20 steps, then a restart on 3 ranks for 20 more."""
+    whole, part = tmp_path / "whole", tmp_path / "part"
+    run_cli(2, "dam_break_2d", *SMALL, "--steps", "40", "--output", whole, "-q")
+    run_cli(2, "dam_break_2d", *SMALL, "--steps", "20", "--output", part, "-q")
+    assert (part / "checkpoint_000020.h5").exists()
+    run_cli(3, "dam_break_2d", *SMALL, "--steps", "20", "--restart", part / "checkpoint_000020.h5", "-q")
+    a, fa = sorted_fields(whole / "checkpoint_000040.h5")
+    b, fb = sorted_fields(part / "checkpoint_000040.h5")
+    assert a.time == b.time and a.attrs["dt"] == b.attrs["dt"]
+    for k in fa:
+        assert np.array_equal(fa[k], fb[k]), k
+    _, sa = sorted_fields(whole / "snapshot_000040.h5")
+    _, sb = sorted_fields(part / "snapshot_000040.h5")
+    assert all(np.array_equal(sa[k], sb[k]) for k in sa)
+    summary = json.loads((part / "summary.json").read_text())
+    assert summary["steps"] == 40 and summary["steps_this_run"] == 20 and summary["ranks"] == 3
+
+
+def test_restart_keeps_physics_but_may_change_output_and_end(tmp_path):
+    out = tmp_path / "run"
+    run_cli(1, "dam_break_2d", *SMALL, "--steps", "5", "--output", out, "-q")
+    ck = out / "checkpoint_000005.h5"
+    r = run_cli(1, "dam_break_2d", *SMALL, "--set", "physics.eos.c0=50", "--restart", ck, check=False)
+    assert r.returncode == 2
+    assert "physics.eos.c0 is 50.0 here but 62.64 in the checkpoint" in r.stderr
+    r = run_cli(1, "dam_break_2d", "--restart", ck, check=False)  # another resolution
+    assert r.returncode == 2 and "resolution is 25 here but 16" in r.stderr
+    r = run_cli(1, "dam_break_2d", *SMALL, "--restart", out / "snapshot_000005.h5", check=False)
+    assert r.returncode == 2 and "is a snapshot, not a checkpoint" in r.stderr
+    r = run_cli(1, "dam_break_2d", *SMALL, "--restart", out / "nothere.h5", check=False)
+    assert r.returncode == 2 and "no such file" in r.stderr
+    run_cli(1, "dam_break_2d", *SMALL, "--set", "time.end=0.002", "--set", "output.every=0.0005",
+            "--restart", ck, "-q")
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "completed" and abs(summary["time"] - 0.002) < 1e-12
+
+
+def test_periodic_checkpoints_rotate(tmp_path):
+    out = tmp_path / "run"
+    run_cli(1, "poiseuille_2d", "--steps", "50", "--set", "output.checkpoint_every=10", "--set",
+            "output.checkpoints_kept=2", "--output", out, "-q")
+    assert sorted(p.name for p in out.glob("checkpoint_*.h5")) == ["checkpoint_000040.h5", "checkpoint_000050.h5"]
+
+
+def _start(ranks, out, *extra):
+    cmd = ["mpirun", "-n", str(ranks), sys.executable, "-m", "sph_mpi", "dam_break_2d", *SMALL,
+           "--output", str(out), "-q", *extra]
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+
+
+def _wait_for(out, pattern, count, proc, timeout=90):
+    t0 = time.time()
+    while len(list(out.glob(pattern))) < count:
+        assert proc.poll() is None, proc.communicate()
+        assert time.time() - t0 < timeout, "the run did not get going"
+        time.sleep(0.05)
+
+
+def _rank_pids(mpirun_pid):
+    out = subprocess.run(["pgrep", "-P", str(mpirun_pid)], capture_output=True, text=True).stdout
+    return [int(p) for p in out.split()]
+
+
+@pytest.mark.parametrize("sig", ["TERM", "USR1"])
+def test_a_batch_time_limit_signal_checkpoints_and_the_run_continues_bitwise(tmp_path, sig):
+    """Slurm signals every task before the time limit; the ranks stop together, checkpoint, exit 0."""
+    out = tmp_path / "run"
+    p = _start(2, out, "--set", "output.every=null", "--set", "output.every_steps=20", "--steps", "100000")
+    _wait_for(out, "snapshot_*.h5", 2, p)
+    ranks = _rank_pids(p.pid)
+    assert len(ranks) == 2
+    os.kill(ranks[1], getattr(signal, "SIG" + sig))  # one rank first: the others must follow
+    time.sleep(0.2)
+    os.kill(ranks[0], getattr(signal, "SIG" + sig))
+    stdout, stderr = p.communicate(timeout=60)
+    assert p.returncode == 0, stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == f"interrupted by SIG{sig}"
+    step = summary["steps"]
+    ck = out / f"checkpoint_{step:06d}.h5"
+    assert ck.exists()
+    # continue on 1 rank to step + 10, and compare with a run that never stopped
+    run_cli(1, "dam_break_2d", *SMALL, "--restart", ck, "--steps", "10", "-q")
+    ref = tmp_path / "ref"
+    run_cli(2, "dam_break_2d", *SMALL, "--steps", str(step + 10), "--output", ref, "-q")
+    _, a = sorted_fields(out / f"checkpoint_{step + 10:06d}.h5")
+    _, b = sorted_fields(ref / f"checkpoint_{step + 10:06d}.h5")
+    assert all(np.array_equal(a[k], b[k]) for k in a)
+
+
+def test_sigkill_mid_series_leaves_only_complete_files(tmp_path):
+    """Every *.h5 in the folder opens and holds every row: partial files only ever carry .tmp."""
+    out = tmp_path / "run"
+    p = _start(2, out, "--set", "output.every=null", "--set", "output.every_steps=1",
+               "--set", "resolution=40", "--steps", "100000")
+    _wait_for(out, "snapshot_*.h5", 15, p)
+    os.killpg(p.pid, signal.SIGKILL)
+    p.communicate(timeout=30)
+    files = sorted(out.glob("*.h5"))
+    assert len(files) >= 15
+    n = None
+    for f in files:
+        s = read_snapshot(f)  # raises if the file were incomplete
+        n = n or s.total
+        assert s.total == n and all(len(v) == n for v in s.fields.values()), f
+        assert np.isfinite(s.fields["position"]).all()
+
+
+def test_plot_draws_2d_and_3d_snapshots(tmp_path):
+    for case, sets in (("dam_break_2d", SMALL), ("dam_break_3d", ["--set", "resolution=6"])):
+        out = tmp_path / case
+        run_cli(1, case, *sets, "--steps", "3", "--output", out, "-q")
+        png = tmp_path / f"{case}.png"
+        r = subprocess.run([sys.executable, "-m", "sph_mpi", "plot", str(out), "--field", "velocity", "--out",
+                            str(png)], capture_output=True, text=True, cwd=ROOT)
+        assert r.returncode == 0, r.stderr
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 5000
+    r = subprocess.run([sys.executable, "-m", "sph_mpi", "plot", str(tmp_path / "dam_break_2d"), "--field",
+                        "temperature"], capture_output=True, text=True)
+    assert r.returncode == 2 and "has no field 'temperature'" in r.stderr
+
+
+def test_output_fields_select_what_is_written(tmp_path):
+    out = tmp_path / "run"
+    run_cli(1, "dam_break_2d", *SMALL, "--steps", "2", "--set", "output.fields=[position, pressure]",
+            "--output", out, "-q")
+    s = read_snapshot(out / "snapshot_000002.h5")
+    assert set(s.fields) == {"id", "position", "pressure"}
+    r = run_cli(1, "taylor_green_2d", "--steps", "2", "--set", "output.fields=[wall_velocity]",
+                "--output", tmp_path / "tg", check=False)
+    assert r.returncode == 2 and "output.fields: this scene has no field 'wall_velocity'" in r.stderr
