@@ -141,6 +141,13 @@ PHYSICS = Section({
         "hydrostatic_correction": Spec("bool", True, "Fourtakas et al. (2019) correction under gravity"),
     }, "delta-SPH density diffusion (Molteni & Colagrossi 2009); needs density: continuity",
         optional=True),
+    "shifting": Section({
+        "coefficient": Spec("float", 2.0, "A in D = A h |v| dt (Skillen et al. 2013)", check=positive),
+        "anti_clumping": Spec("float", 0.2, "R of the anti-clumping term R (W / W(dx))^4 (Lind 2012)",
+                              check=non_negative),
+        "surface_threshold": Spec("float", 0.75, "a particle whose div r is below this fraction of d is "
+                                  "at a free surface and is shifted only along it", check=fraction),
+    }, "particle shifting (Lind et al. 2012), free-surface aware", optional=True),
     "transport_velocity": Section({
         "background_pressure": Spec("float", doc="p_b of the transport velocity (Pa); Adami 2013 use "
                                     "rho0 c0^2", check=positive),
@@ -175,6 +182,17 @@ PARALLEL = Section({
                         check=non_negative),
 })
 
+WATCHDOG = Section({
+    "density_bounds": Spec("floats", [0.5, 2.0], "allowed rho / rho0 of fluid particles (null: no bounds)",
+                           length=2, nullable=True),
+    "dt_floor": Spec("float", 1e-3, "stop when dt falls below this fraction of the first step's dt",
+                     check=positive),
+    "max_dt_ratio": Spec("float", 4.0, "stop when a fixed time.dt exceeds the stable limit this many times",
+                         check=positive),
+    "backup_every": Spec("int", 20, "keep the state every this many steps, to checkpoint the last good one",
+                         check=at_least(1)),
+}, "the instability watchdog (sph_mpi.watchdog)")
+
 REFERENCE = Section({
     "type": Spec("str", doc="the exact solution or experiment the case is compared with",
                  choices=["hydrostatic", "taylor_green", "martin_moyce", "poiseuille"]),
@@ -196,6 +214,7 @@ CASE = Section({
     "time": TIME,
     "output": OUTPUT,
     "parallel": PARALLEL,
+    "watchdog": WATCHDOG,
     "reference": REFERENCE,
 })
 
@@ -234,10 +253,10 @@ def _check_value(spec: Spec, v, path: str, dim: int | None):
     elif k == "str":
         if not isinstance(v, str):
             _fail(path, f"must be a string, not {v!r}")
-    elif k in ("vector", "bools", "strs"):
+    elif k in ("vector", "floats", "bools", "strs"):
         if not isinstance(v, list):
             _fail(path, f"must be a list, not {v!r}")
-        item = {"vector": "float", "bools": "bool", "strs": "str"}[k]
+        item = {"vector": "float", "floats": "float", "bools": "bool", "strs": "str"}[k]
         v = [_check_value(Spec(item), c, f"{path}[{i}]", dim) for i, c in enumerate(v)]
         want = dim if spec.length == "dim" else spec.length
         if want is not None and len(v) != want:
@@ -464,7 +483,7 @@ def dx_of(case: dict) -> float:
 
 
 # A restart continues the same trajectory: only these may differ from the checkpoint's case.
-RESTART_MAY_CHANGE = ("description", "output", "time.end", "parallel")
+RESTART_MAY_CHANGE = ("description", "output", "time.end", "parallel", "watchdog")
 
 
 def _drop(case: dict, path: str) -> None:

@@ -3,6 +3,8 @@
     mpirun -n N sph-mpi CASE [--output DIR] [--steps N] [--set KEY=VALUE]... [--check]
                              [--restart checkpoint_NNNNNN.h5]
     sph-mpi plot OUTPUT_DIR [--field F] [--step N] [--out FILE.png]
+    sph-mpi study CASE --resolution R1,R2,... [--ranks 1,2] [--vary KEY=V1,V2] --output DIR
+    sph-mpi stability --output DIR [--only NAME,...]
 
 CASE is a YAML file or the name of a bundled case (``sph-mpi --list`` shows them). Exit status:
 0 done, 1 internal or I/O error, 2 bad case or command line (one line on stderr naming the
@@ -15,7 +17,7 @@ import argparse
 import os
 import sys
 
-from .errors import EXIT_CASE, CaseError, install_mpi_excepthook
+from .errors import EXIT_CASE, EXIT_UNSTABLE, CaseError, UnstableError, install_mpi_excepthook
 
 def _plot(argv):
     from .plot import plot_main
@@ -23,7 +25,19 @@ def _plot(argv):
     return plot_main(argv)
 
 
-SUBCOMMANDS = {"plot": _plot}
+def _study(argv):
+    from .study import study_main
+
+    return study_main(argv)
+
+
+def _stability(argv):
+    from .stability import stability_main
+
+    return stability_main(argv)
+
+
+SUBCOMMANDS = {"plot": _plot, "study": _study, "stability": _stability}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -170,6 +184,11 @@ def main(argv=None) -> int:
         if argv and argv[0] in SUBCOMMANDS:
             return SUBCOMMANDS[argv[0]](argv[1:])
         return run_main(argv)
+    except UnstableError as exc:
+        # The ranks stopped together (the verdict travels in the per-step Allreduce).
+        if _comm().rank == 0:
+            print(f"sph-mpi: unstable: {exc}", file=sys.stderr, flush=True)
+        return EXIT_UNSTABLE
     except CaseError as exc:
         # Every rank validated the same case and reached the same verdict: rank 0 says it once.
         if _comm().rank == 0:

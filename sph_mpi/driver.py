@@ -31,7 +31,7 @@ from mpi4py import MPI
 
 from .case import check_restart_compatible, dump_case, parse_yaml, validate
 from .decomposition import Decomposition, Domain
-from .errors import CaseError
+from .errors import CaseError, UnstableError
 from .fields import FIELDS, FLUID, WALL, ParticleState
 from .integrator import drift, kick_scalar, kick_vector, max_speed_and_acceleration, stable_dt
 from .io import SnapshotError, read_snapshot, slab, write_snapshot
@@ -40,6 +40,7 @@ from .log import get_logger
 from .neighbours import CellGrid, NeighbourList, cell_order
 from .physics.tvf import transport_velocity
 from .scheme import StepData, build_scheme
+from .watchdog import CAUSE, Watchdog, diagnosis
 
 log = get_logger("driver")
 
@@ -82,6 +83,10 @@ class Simulation:
         self.rebalance_threshold = par["rebalance_threshold"]
         self.wall_weight = par["wall_weight"]
         self.output_fields = self._output_fields()
+        self.watchdog = Watchdog(case, self.scheme, self.domain)
+        self._backup = None     # the last state the watchdog passed: (t, step, dt, conserved rows)
+        self._dt_first = None
+        self._budget0 = None    # energy and momentum when this run started
 
     # ------------------------------------------------------------------ set-up
     def _output_fields(self) -> list[str]:
@@ -132,6 +137,8 @@ class Simulation:
     def initialise(self) -> None:
         """Build the initial particles, partition them, and evaluate the rates at t = 0."""
         t0 = time.perf_counter()
+        if self.output_dir is not None:
+            self._prepare_output()
         self._distribute(self._initial_rows())
         if self.scheme.transport:
             transport_velocity(self.state["vt"], self.state["v"], self.state["at"], self.state["kind"],
@@ -139,9 +146,9 @@ class Simulation:
         self._exchange(reorder=True)
         self._run_stages(0.0)
         self.dt = self._next_dt()
+        self._budget0 = self.budget()
         self.timers["setup"] += time.perf_counter() - t0
         if self.output_dir is not None:
-            self._prepare_output()
             self.write_snapshot()
 
     def restore(self, path) -> None:
@@ -152,6 +159,8 @@ class Simulation:
         the next step is the step the interrupted run would have taken.
         """
         t0 = time.perf_counter()
+        if self.output_dir is not None:
+            self._prepare_output()
         try:
             snap = read_snapshot(path, comm=self.comm)
         except SnapshotError as exc:
@@ -168,9 +177,9 @@ class Simulation:
         self.counts = {"fluid": self.comm.allreduce(len(rows["kind"]) - nwall), "wall": self.comm.allreduce(nwall)}
         self.t, self.step, self.dt = float(snap.attrs["time"]), int(snap.attrs["step"]), float(snap.attrs["dt"])
         self._distribute(rows)
+        self._budget0 = self.budget()
         self.timers["setup"] += time.perf_counter() - t0
         if self.output_dir is not None:
-            self._prepare_output()
             self._rebuild_series()
 
     # ------------------------------------------------------------------ stepping
@@ -215,25 +224,71 @@ class Simulation:
             tm[stage.name] += time.perf_counter() - t0
 
     def _next_dt(self) -> float:
-        """Global dt (and the max load, in the same Allreduce)."""
+        """Global dt, from one Allreduce MIN that also carries the max load, a stop signal seen
+        by any rank, and the watchdog's verdict; stops the run if the watchdog objects."""
         st, sch = self.state, self.scheme
         n = st.n_owned
         vmax, amax = max_speed_and_acceleration(st["v"], st["a"], st["kind"], n)
         limits = stable_dt(sch.h, sch.c0, vmax, amax, sch.nu, sch.cfl)
-        local_dt = min(limits.values()) if sch.dt_fixed is None else sch.dt_fixed
+        stable = min(limits.values())
+        local_dt = stable if sch.dt_fixed is None else sch.dt_fixed
         load = float(self._weights(st.owned("kind")).sum())
-        buf = np.array([local_dt, -load, -float(self._signal_seen)])
+        cause = self.watchdog.scan(st)
+        buf = np.array([local_dt, stable, -load, -float(self._signal_seen), -float(cause)])
         if self.comm.size > 1:
             self.comm.Allreduce(MPI.IN_PLACE, buf, op=MPI.MIN)
-        dt, max_load = float(buf[0]), -float(buf[1])
-        self.stop_signal = int(-buf[2])  # a signal seen by any rank stops every rank at this step
+        dt, stable, max_load = float(buf[0]), float(buf[1]), -float(buf[2])
+        self.stop_signal = int(-buf[3])  # a signal seen by any rank stops every rank at this step
+        cause = int(-buf[4])
         self.imbalance = max_load / (self._total_weight / self.comm.size) if self._total_weight else 1.0
         if getattr(self, "_after_rebalance", False):
             self.max_imbalance_after_rebalance = max(self.max_imbalance_after_rebalance, self.imbalance)
             self._after_rebalance = False
         if sch.dt_fixed is None:
             self.dt_limits[min(limits, key=limits.get)] += 1
+        if cause:
+            self._unstable(diagnosis(CAUSE[cause], self.step, self.t,
+                                     self.comm.allgather(self.watchdog.offenders(st, cause))))
+        if self._dt_first is None:
+            self._dt_first = dt
+        wd = self.watchdog
+        if sch.dt_fixed is not None and dt > wd.max_dt_ratio * stable:
+            self._unstable(f"fixed time step {dt:.4g} s is {dt / stable:.3g} times the stable limit "
+                           f"{stable:.4g} s at step {self.step}, t = {self.t:.6g} s")
+        if sch.dt_fixed is None and dt < wd.dt_floor * self._dt_first:
+            self._unstable(f"time step {dt:.4g} s fell below {wd.dt_floor:g} of the first step's "
+                           f"{self._dt_first:.4g} s at step {self.step}, t = {self.t:.6g} s")
+        if self.step % wd.backup_every == 0:
+            self._backup = (self.t, self.step, dt, {k: v.copy() for k, v in st.conserved_owned().items()})
         return dt
+
+    def budget(self) -> dict:
+        """Total energy and momentum of the fluid (collective): kinetic sum m |v|^2 / 2, potential
+        -sum m g . x in the body force, internal sum m u when the scheme carries u."""
+        st = self.state
+        fl = st.owned("kind") == FLUID
+        m, v, x = st.owned("m")[fl], st.owned("v")[fl], st.owned("x")[fl]
+        g = np.asarray(self.case["physics"]["gravity"], float)
+        local = np.concatenate([[0.5 * (m * (v * v).sum(axis=1)).sum(), -(m * (x @ g)).sum(),
+                                 (m * st.owned("u")[fl]).sum() if "u" in st.names else 0.0,
+                                 (m * np.linalg.norm(v, axis=1)).sum()], (m[:, None] * v).sum(axis=0)])
+        tot = self.comm.allreduce(local) if self.comm.size > 1 else local
+        return {"kinetic": float(tot[0]), "potential": float(tot[1]), "internal": float(tot[2]),
+                "total": float(tot[0] + tot[1] + tot[2]), "momentum": tot[4:].tolist(),
+                "momentum_magnitude_sum": float(tot[3])}
+
+    def _unstable(self, message: str) -> None:
+        """Every rank got here at the same step: checkpoint the last good state and stop."""
+        self.status = "unstable: " + message
+        if self.output_dir is not None:
+            self.write_snapshot()  # what went wrong, for a look in ParaView
+            if self._backup is not None:
+                t, step, dt, rows = self._backup
+                self.t, self.step, self.dt = t, step, dt
+                self.state.set_owned(rows)
+                self.write_checkpoint()
+            self.summary(self.step, self.timers.get("stepping", 0.0), self.status)
+        raise UnstableError(message)
 
     def advance(self, dt: float) -> None:
         """One kick-drift-kick step of length dt."""
@@ -246,6 +301,8 @@ class Simulation:
         if sch.transport:
             transport_velocity(st["vt"], st["v"], st["at"], kind, n, 0.5 * dt)
         drift(st["x"], st["vt"] if sch.transport else st["v"], kind, n, dt)
+        if sch.shifting:
+            kick_vector(st["x"], st["vs"], kind, n, dt)  # x += v_s dt
         tm["integrate"] += time.perf_counter() - t0
         self.step += 1
         self.t += dt
@@ -400,6 +457,7 @@ class Simulation:
         timers = {k: self.comm.allreduce(v, op=MPI.MAX) if self.comm.size > 1 else v
                   for k, v in sorted(self.timers.items())}
         ghosts = self.comm.allreduce(self.state.n_ghost) if self.comm.size > 1 else self.state.n_ghost
+        b0, b1 = self._budget0, self.budget()
         s = {
             "case": self.case["name"],
             "status": status,
@@ -426,6 +484,8 @@ class Simulation:
             "stage_seconds": timers,
             "snapshots": [os.path.basename(p) for p in self.snapshots],
             "checkpoints": [os.path.basename(p) for p in self.checkpoints],
+            "budget_start": b0,
+            "budget_end": b1,
         }
         if self.output_dir is not None and self.comm.rank == 0:
             (self.output_dir / "summary.json").write_text(json.dumps(s, indent=2) + "\n")

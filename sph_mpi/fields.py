@@ -51,7 +51,7 @@ _REGISTRY = [
     Field("divv", "velocity_divergence", "f8", False, "1/s", "velocity divergence"),
     Field("curlv", "velocity_curl", "f8", False, "1/s", "velocity curl magnitude"),
     Field("vsig", "signal_velocity", "f8", False, "m/s", "largest signal velocity among neighbours"),
-    Field("dr", "shift", "f8", True, "m", "particle shifting displacement of the last step"),
+    Field("vs", "shifting_velocity", "f8", True, "m/s", "particle shifting velocity, applied at the next drift"),
 ]
 FIELDS: dict[str, Field] = {f.name: f for f in _REGISTRY}
 

@@ -20,7 +20,7 @@ from .builders import make_builders
 from .fields import WALL
 from .integrator import kick_scalar
 from .kernels import get_kernel
-from .physics import tvf, wcsph
+from .physics import shifting, tvf, wcsph
 
 EOS_CODES = {"linear": wcsph.EOS_LINEAR, "tait": wcsph.EOS_TAIT}
 
@@ -228,6 +228,27 @@ class MomentumTVF(_KernelStage):
                          self.g, st["a"], st["at"])
 
 
+class ParticleShifting(_KernelStage):
+    name = "particle_shifting"
+    reads = ("kind", "v")
+    gathers = ("x", "m", "rho", "kind")
+    writes = ("vs",)
+
+    def __init__(self, kernel, h, dx, spec):
+        super().__init__(kernel, h)
+        self.dx, self.A, self.R, self.surface = float(dx), spec["coefficient"], spec["anti_clumping"], \
+            spec["surface_threshold"]
+
+    def describe(self):
+        return (f"particle_shifting (Lind 2012; A {self.A:g}, R {self.R:g}, free surface below "
+                f"{self.surface:g} d): v_s for the next drift")
+
+    def run(self, s):
+        st = s.state
+        shifting.shifting_velocity(st["x"], st["v"], st["m"], st["rho"], st["kind"], s.nl.start, s.nl.nbr,
+                                   *self.kargs, s.n, self.dx, self.A, self.R, self.surface, st["vs"])
+
+
 @dataclass
 class Scheme:
     """The stages of a case and everything the driver needs to step them."""
@@ -248,6 +269,7 @@ class Scheme:
     stages: list[Stage]
     has_walls: bool
     transport: bool = False         # advect with v~ = v + a_b dt/2 (Adami 2013) instead of v
+    shifting: bool = False          # add the shifting velocity v_s at the drift (Lind 2012)
     builders: list = field(default_factory=list)
     halo_fields: list[str] = field(default_factory=list)   # sent at the exchange point
     program: list = field(default_factory=list)            # ("halo", fields) | ("stage", Stage, on_ghosts)
@@ -257,7 +279,7 @@ class Scheme:
         lines = [f"kick: {', '.join(q for q, _ in self.kicks)} += dt/2 rate"]
         if self.transport:
             lines.append("transport velocity: v~ = v + a_b dt/2")
-        lines += [f"drift: x += {'v~' if self.transport else 'v'} dt",
+        lines += [f"drift: x += ({'v~' if self.transport else 'v'}{' + v_s' if self.shifting else ''}) dt",
                  f"exchange: migrate, halo of {', '.join(self.halo_fields)}, cell list, neighbour list"]
         for item in self.program:
             if item[0] == "halo":
@@ -351,10 +373,14 @@ def build_scheme(case: dict) -> Scheme:
     else:
         stages.append(Momentum(kernel, h, eos["c0"], visc["alpha"], visc["beta"], visc["nu"], gravity,
                                has_walls, no_slip))
+    if "shifting" in ph:
+        stages.append(ParticleShifting(kernel, h, dx, ph["shifting"]))
+        fields.append("vs")
+        conserved.append("vs")  # computed after the forces, used by the next step's drift
     scheme = Scheme(dim=dim, kernel=kernel, h=h, dx=dx, radius=kernel.support(h), c0=eos["c0"],
                     nu=visc["nu"], cfl=case["time"]["cfl"], dt_fixed=case["time"]["dt"], fields=fields,
                     conserved=conserved, kicks=kicks, closes=closes, stages=stages, has_walls=has_walls,
-                    transport=transport, builders=builders)
+                    transport=transport, shifting="shifting" in ph, builders=builders)
     # Whatever the step writes before the exchange point and reads after it must travel with
     # the particles through migration and re-sorting, or it would be read from the wrong rows.
     before = {q for q, _ in kicks} | ({"vt"} if transport else set()) | {"x"}

@@ -1,0 +1,142 @@
+"""``sph-mpi stability --output DIR``: the stiff and extreme suite.
+
+Each entry is a bundled case with the overrides that make it stiff, run as its own process
+(so that a failure is recorded, not fatal) and reported as completed, or caught by the
+watchdog with its diagnosis. Written: ``stability.md`` and ``stability.csv`` with the case,
+what makes it stiff, steps, outcome, energy and momentum drift, wall seconds and notes.
+
+    energy drift    (E_end - E_start) / |E_start|, E = kinetic + potential (+ internal) of the fluid;
+                    for flows with walls and viscosity this is the energy dissipated, not an error
+    momentum drift  |P_end - P_start| / sum m |v| at the larger of start and end; conserved only
+                    without walls and body forces (the periodic entries)
+"""
+
+from __future__ import annotations
+
+import csv
+import glob
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .study import run_one
+
+TG_RE1E4 = ["physics.transport_velocity=null", "physics.viscosity.nu=1e-4", "resolution=32", "time.end=1.0",
+            "output.every=0.5"]
+TENSION = ["physics.transport_velocity=null", "physics.delta_sph=null", "physics.density=summation",
+           "physics.eos.background_pressure=-5", "resolution=32", "time.end=1.0", "output.every=0.5"]
+
+# (name, case, overrides, what makes it stiff, --steps or None, what is expected)
+SUITE = [
+    ("dam_break_stiff_c0", "dam_break_2d", ["resolution=20", "physics.eos.c0=177.2"],
+     "c0 = 40 sqrt(g H): an acoustic time step 2.8x smaller", None, "completes"),
+    ("poiseuille_creeping", "poiseuille_2d", [], "Re = 0.0125: the viscous time step governs", None, "completes"),
+    ("taylor_green_re1e4", "taylor_green_2d", TG_RE1E4, "Re = 1e4, plain WCSPH: nearly inviscid, disorder grows",
+     None, "completes"),
+    ("taylor_green_re1e4_shifting", "taylor_green_2d", TG_RE1E4 + ["physics.shifting={}"],
+     "Re = 1e4 with particle shifting", None, "completes"),
+    ("drop_impact_20ms", "drop_impact_2d", [], "impact at 20 m/s: pressure ~ rho0 c0 v = 4 MPa", None, "completes"),
+    ("hydrostatic_1e5_steps", "hydrostatic_tank_2d", ["time.end=1000", "output.every=null",
+                                                      "output.every_steps=20000"],
+     "1e5 steps at rest: slow drift, spurious currents", 100000, "completes"),
+    ("tension_no_remedy", "taylor_green_2d", TENSION,
+     "uniform tension (p_b = -5 rho0 U^2): tensile instability", None, "completes, particles clump"),
+    ("tension_shifting", "taylor_green_2d", TENSION + ["physics.shifting={}"],
+     "the same tension with shifting (anti-clumping term)", None, "completes, no clumps"),
+    ("fixed_dt_50x", "dam_break_2d", ["resolution=20", "time.dt=0.02"],
+     "a fixed dt 50x the stable limit", None, "caught"),
+]
+
+
+def _drift(s):
+    b0, b1 = s.get("budget_start"), s.get("budget_end")
+    if not b0 or not b1:
+        return None, None
+    e = (b1["total"] - b0["total"]) / abs(b0["total"]) if b0["total"] else None
+    scale = max(b0["momentum_magnitude_sum"], b1["momentum_magnitude_sum"])
+    p = float(np.linalg.norm(np.subtract(b1["momentum"], b0["momentum"])) / scale) if scale else 0.0
+    return e, p
+
+
+def _spacing(run_dir, case):
+    from .io import read_snapshot
+
+    files = sorted(glob.glob(os.path.join(run_dir, "snapshot_*.h5")))
+    if not files:
+        return ""
+    s = read_snapshot(files[-1], fields=["position", "kind"])
+    x = s.fields["position"][s.fields["kind"] == 0]
+    L = np.subtract(case["domain"]["hi"], case["domain"]["lo"])
+    per = np.array(case["domain"]["periodic"])
+    dx = case["length"] / case["resolution"]
+    nearest = np.full(len(x), np.inf)
+    for i0 in range(0, len(x), 512):  # blocks: O(N^2) but small cases only
+        d = x[i0:i0 + 512, None, :] - x[None, :, :]
+        d[..., per] -= L[per] * np.round(d[..., per] / L[per])
+        r = np.linalg.norm(d, axis=2)
+        r[np.arange(r.shape[0]), np.arange(i0, i0 + r.shape[0])] = np.inf
+        nearest[i0:i0 + 512] = r.min(axis=1)
+    nn = nearest / dx
+    return f"smallest spacing {nn.min():.2f} dx; {100 * np.mean(nn < 0.5):.1f}% closer than dx/2"
+
+
+def stability(output, only=None, log=print):
+    from .case import load_case
+
+    output = Path(output)
+    output.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for name, case_name, sets, why, steps, expected in SUITE:
+        if only and name not in only:
+            continue
+        out = output / "runs" / name
+        log(f"running {name}: {why}")
+        resolution = load_case(case_name, list(sets))["resolution"]
+        rc, wall, last = run_one(case_name, resolution, 1, [s for s in sets if not s.startswith("resolution=")],
+                                 out, 3600, steps=steps)
+        summary = out / "summary.json"
+        s = json.loads(summary.read_text()) if summary.exists() else {}
+        e, p = _drift(s)
+        if rc == 0:
+            outcome = "completed"
+        elif rc == 3:
+            outcome = "caught: " + last.replace("sph-mpi: unstable: ", "")
+        else:
+            outcome = f"failed (exit {rc}): {last}"
+        notes = ""
+        if name.startswith("tension") or name.startswith("taylor_green"):
+            notes = _spacing(out, load_case(str(out / "case.yaml")))
+        if s.get("dt_limited_by"):
+            lim = max(s["dt_limited_by"], key=s["dt_limited_by"].get)
+            notes = (notes + "; " if notes else "") + f"dt set by the {lim} limit"
+        rows.append({"case": name, "stiff because": why, "expected": expected, "steps": s.get("steps", ""),
+                     "outcome": outcome, "energy drift": "" if e is None else f"{e:.3e}",
+                     "momentum drift": "" if p is None else f"{p:.3e}", "wall seconds": f"{wall:.1f}",
+                     "notes": notes})
+    cols = ["case", "stiff because", "expected", "steps", "outcome", "energy drift", "momentum drift",
+            "wall seconds", "notes"]
+    with open(output / "stability.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=cols)
+        w.writeheader()
+        w.writerows(rows)
+    md = ["# Stiff and extreme cases", "", "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    md += ["| " + " | ".join(str(r[c]).replace("|", "/") for c in cols) + " |" for r in rows]
+    (output / "stability.md").write_text("\n".join(md) + "\n")
+    return rows
+
+
+def stability_main(argv) -> int:
+    from .cli import _Parser
+
+    p = _Parser(prog="sph-mpi stability", description="Run the stiff and extreme suite.")
+    p.add_argument("--output", "-o", required=True)
+    p.add_argument("--only", help="comma-separated entries to run (default: all): "
+                   + ", ".join(e[0] for e in SUITE))
+    a = p.parse_args(argv)
+    only = a.only.split(",") if a.only else None
+    rows = stability(a.output, only)
+    print(f"wrote {a.output}/stability.md and stability.csv")
+    bad = [r for r in rows if r["outcome"].startswith("failed")]
+    return 1 if bad else 0

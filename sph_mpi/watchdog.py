@@ -1,0 +1,121 @@
+"""The instability watchdog: a run stops at the step it goes wrong, with a diagnosis.
+
+Every step the owned rows are scanned (one numba pass) for
+
+    non-finite values      of position, velocity, acceleration or density
+    density out of bounds  rho / rho0 outside ``watchdog.density_bounds`` (fluid rows)
+    leaving the domain     a fluid particle outside the domain box along an open axis
+    passing through a wall a fluid particle inside a wall's dummy-particle layers: past the
+                           centres of the first layer, half a particle spacing beyond the face
+                           (under an impact the fluid may be pressed right up to the face)
+
+and the step's dt against ``watchdog.dt_floor`` (relative to the first dt) and, for a fixed
+``time.dt``, against the stable limit it may exceed at most ``watchdog.max_dt_ratio`` times.
+The verdict travels in the per-step Allreduce (no extra collective); only when some rank
+reports a problem are the particulars gathered, so every rank stops at the same step. The
+driver then writes the last good state it kept (every ``watchdog.backup_every`` steps, finite
+values only) as a checkpoint and the command exits with status 3, printing
+
+    sph-mpi: unstable: <cause> at step S, t = T (<n> particles, ids ..., near (x, y))
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .fields import FLUID
+
+# Causes by severity: the most severe one found anywhere is reported.
+NON_FINITE, THROUGH_WALL, LEFT_DOMAIN, DENSITY = 4, 3, 2, 1
+CAUSE = {NON_FINITE: "non-finite values", THROUGH_WALL: "a particle passed through a wall",
+         LEFT_DOMAIN: "a particle left the domain", DENSITY: "density outside the bounds"}
+
+
+@njit(cache=True)
+def scan(x, v, a, rho, kind, n, rho_lo, rho_hi, dom_lo, dom_hi, wall_in_lo, wall_in_hi, wall_out_lo,
+         wall_out_hi, flag):
+    """flag[i] = the most severe cause row i shows (0: fine); returns the most severe overall."""
+    dim = x.shape[1]
+    worst = 0
+    for i in range(n):
+        f = 0
+        ok = np.isfinite(rho[i])
+        for d in range(dim):
+            ok = ok and np.isfinite(x[i, d]) and np.isfinite(v[i, d]) and np.isfinite(a[i, d])
+        if not ok:
+            f = NON_FINITE
+        elif kind[i] == FLUID:
+            for w in range(wall_in_lo.shape[0]):
+                inside_outer = True
+                inside_inner = True
+                for d in range(dim):
+                    if not (x[i, d] > wall_out_lo[w, d] and x[i, d] < wall_out_hi[w, d]):
+                        inside_outer = False
+                    if not (x[i, d] > wall_in_lo[w, d] and x[i, d] < wall_in_hi[w, d]):
+                        inside_inner = False
+                if inside_outer and not inside_inner:
+                    f = THROUGH_WALL
+            if f == 0:
+                for d in range(dim):
+                    if x[i, d] < dom_lo[d] or x[i, d] > dom_hi[d]:
+                        f = LEFT_DOMAIN
+            if f == 0 and (rho[i] < rho_lo or rho[i] > rho_hi):
+                f = DENSITY
+        flag[i] = f
+        if f > worst:
+            worst = f
+    return worst
+
+
+class Watchdog:
+    """The checks a case asks for, with their bounds resolved."""
+
+    def __init__(self, case, scheme, domain):
+        w = case["watchdog"]
+        rho0 = case["physics"]["eos"]["rho0"]
+        b = w["density_bounds"]
+        self.rho_lo, self.rho_hi = (-np.inf, np.inf) if b is None else (b[0] * rho0, b[1] * rho0)
+        self.dom_lo = np.where(domain.periodic, -np.inf, domain.lo)
+        self.dom_hi = np.where(domain.periodic, np.inf, domain.hi)
+        walls = [bld for bld in scheme.builders if hasattr(bld, "outer_lo")]
+        dim = case["dim"]
+        half = 0.5 * scheme.dx
+        self.wall_in = (np.array([np.where(bld.outer_lo < bld.lo, bld.lo - half, bld.lo) for bld in walls]).reshape(-1, dim),
+                        np.array([np.where(bld.outer_hi > bld.hi, bld.hi + half, bld.hi) for bld in walls]).reshape(-1, dim))
+        self.wall_out = (np.array([bld.outer_lo for bld in walls]).reshape(-1, dim),
+                         np.array([bld.outer_hi for bld in walls]).reshape(-1, dim))
+        self.dt_floor = w["dt_floor"]
+        self.max_dt_ratio = w["max_dt_ratio"]
+        self.backup_every = w["backup_every"]
+        self._flag = np.zeros(0, np.int8)
+
+    def scan(self, state) -> int:
+        n = state.n_owned
+        if self._flag.shape[0] < n:
+            self._flag = np.zeros(2 * n, np.int8)
+        return int(scan(state["x"], state["v"], state["a"], state["rho"], state["kind"], n, self.rho_lo,
+                        self.rho_hi, self.dom_lo, self.dom_hi, *self.wall_in, *self.wall_out, self._flag))
+
+    def offenders(self, state, cause):
+        """(count, first ids, sum of finite positions, number of finite positions) for this rank."""
+        n = state.n_owned
+        bad = np.flatnonzero(self._flag[:n] == cause)
+        ids = state.owned("id")[bad]
+        order = np.argsort(ids)
+        x = state.owned("x")[bad]
+        fin = np.all(np.isfinite(x), axis=1)
+        return len(bad), ids[order][:8].tolist(), x[fin].sum(axis=0).tolist(), int(fin.sum())
+
+
+def diagnosis(cause_text, step, t, reports) -> str:
+    """The one-line message from every rank's offenders()."""
+    count = sum(r[0] for r in reports)
+    ids = sorted(i for r in reports for i in r[1])[:8]
+    nfin = sum(r[3] for r in reports)
+    where = ""
+    if nfin:
+        centre = np.sum([r[2] for r in reports if r[3]], axis=0) / nfin
+        where = ", near (" + ", ".join(f"{c:.4g}" for c in centre) + ")"
+    id_txt = ", ".join(map(str, ids)) + (", ..." if count > len(ids) else "")
+    return f"{cause_text} at step {step}, t = {t:.6g} s ({count} particles, ids {id_txt}{where})"
