@@ -22,7 +22,7 @@ test-slow: env
 	$(PY) -m pytest -ra -m slow
 
 run: env
-	mpirun -n $(RANKS) $(VENV)/bin/sph-mpi dam_break_2d --output $(RUN_DIR)
+	mpirun -n $(RANKS) $(VENV)/bin/sph-mpi dam_break_2d --output $(RUN_DIR) --overwrite
 	$(VENV)/bin/sph-mpi plot $(RUN_DIR) --field pressure --out $(RUN_DIR)/pressure.png
 
 clean:

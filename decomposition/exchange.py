@@ -131,23 +131,19 @@ class HaloPlan:
         if P == 1 and len(shifts) == 1:  # one rank, nothing periodic: nobody needs ghosts
             shifts = shifts[:0]
         mybox = tree.boxes[me]
-        # The candidates: (rank r, shift s) pairs that can bring this box within `radius` of r's.
-        c_lo, c_hi, c_shift, c_rank = [], [], [], []
-        for r in range(P):
-            lo, hi = tree.boxes[r][0] - radius, tree.boxes[r][1] + radius
-            for s in shifts:
-                if r == me and not s.any():
-                    continue
-                if np.any(mybox[0] + s >= hi) or np.any(mybox[1] + s <= lo):
-                    continue
-                c_lo.append(lo)
-                c_hi.append(hi)
-                c_shift.append(s)
-                c_rank.append(r)
-        if c_rank:
-            rows, cand = _select_ghost_rows(np.ascontiguousarray(x), np.array(c_lo), np.array(c_hi),
-                                            np.array(c_shift))
-            shift, rank = np.array(c_shift)[cand], np.array(c_rank, np.int64)[cand]
+        # The candidates: (rank r, shift s) pairs that can bring this box within `radius` of r's
+        # box -- every pair at once: (P * number of shifts) box tests.
+        lo = np.repeat(tree.boxes[:, 0] - radius, len(shifts), axis=0)
+        hi = np.repeat(tree.boxes[:, 1] + radius, len(shifts), axis=0)
+        sh = np.tile(shifts, (P, 1))
+        rk = np.repeat(np.arange(P), len(shifts))
+        keep = ~(np.any(mybox[0] + sh >= hi, axis=1) | np.any(mybox[1] + sh <= lo, axis=1))
+        keep &= ~((rk == me) & ~sh.any(axis=1))  # never to itself unshifted
+        c_lo, c_hi, c_shift, c_rank = lo[keep], hi[keep], sh[keep], rk[keep]
+        if len(c_rank):
+            rows, cand = _select_ghost_rows(np.ascontiguousarray(x), np.ascontiguousarray(c_lo),
+                                            np.ascontiguousarray(c_hi), np.ascontiguousarray(c_shift))
+            shift, rank = c_shift[cand], c_rank[cand]
         else:
             rows, shift, rank = np.zeros(0, np.int64), np.zeros((0, dim)), np.zeros(0, np.int64)
         self_sel = rank == me

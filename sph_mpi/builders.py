@@ -147,7 +147,7 @@ def make_builders(case: dict) -> list[Builder]:
     dx = case["length"] / case["resolution"]
     physics = case["physics"]
     k = get_kernel(physics["kernel"], case["dim"])
-    layers = int(math.ceil(k.kappa * physics["h_factor"] - 1e-9))
+    layers = int(math.ceil(k.kappa * physics["h_factor"] - 1e-9))  # walls: WCSPH only
     out = []
     for spec in case["particles"]:
         t = spec["type"]
@@ -157,6 +157,109 @@ def make_builders(case: dict) -> list[Builder]:
             out.append(Walls(spec, dx, physics, layers))
         elif t == "taylor_green":
             out.append(TaylorGreen(spec, dx, physics, case["domain"]))
+        elif t == "shock_tube":
+            out.append(ShockTube(spec, dx, physics, case["dim"]))
+        elif t == "sedov":
+            out.append(Sedov(spec, dx, physics, case["domain"]))
+        elif t == "noh":
+            out.append(Noh(spec, dx, physics, case["domain"]))
         else:  # pragma: no cover - the schema admits only the types above
             raise AssertionError(t)
     return out
+
+
+class ShockTube(Builder):
+    """Two uniform gas states meeting at x = x0, in [lo, hi], with equal-mass particles: the
+    low-density side is spaced (rho_L / rho_R)^(1/d) times wider (every axis), so each side is a
+    regular lattice and no particle is heavier than another."""
+
+    def __init__(self, spec, dx, physics, dim):
+        self.lo, self.hi, self.x0 = np.array(spec["lo"], float), np.array(spec["hi"], float), spec["x0"]
+        self.states = []
+        rho_ref = spec["left"]["rho"]
+        self.mass = rho_ref * dx**dim
+        for side, (a, b) in (("left", (self.lo[0], self.x0)), ("right", (self.x0, self.hi[0]))):
+            st = spec[side]
+            spacing = dx * (rho_ref / st["rho"]) ** (1.0 / dim)
+            lo, hi = self.lo.copy(), self.hi.copy()
+            lo[0], hi[0] = a, b
+            counts = _counts(lo, hi, spacing)
+            self.states.append((lo, counts, spacing, st))
+        self.dim = dim
+
+    def size(self):
+        return int(sum(np.prod(c) for _, c, _, _ in self.states))
+
+    def points(self, start, stop):
+        out = []
+        offset = 0
+        for lo, counts, spacing, st in self.states:
+            n = int(np.prod(counts))
+            a, b = max(start - offset, 0), min(stop - offset, n)
+            if a < b:
+                x = _lattice(lo, counts, spacing, a, b)
+                v = np.zeros_like(x)
+                v[:, 0] = st["v"]
+                out.append({"x": x, "v": v, "rho": np.full(len(x), st["rho"]), "p": np.full(len(x), st["p"]),
+                            "m": np.full(len(x), self.mass)})
+            offset += n
+        if not out:
+            z = np.zeros((0, self.dim))
+            return {"x": z, "v": z.copy(), "rho": np.zeros(0), "p": np.zeros(0), "m": np.zeros(0)}
+        return {k: np.concatenate([o[k] for o in out]) for k in out[0]}
+
+
+class Sedov(Builder):
+    """Uniform gas at rest (rho0, p_ambient) filling the domain; the blast energy E is deposited
+    in the particles within ``radius`` (in particle spacings) of ``centre``, kernel-weighted."""
+
+    def __init__(self, spec, dx, physics, domain):
+        self.lo, self.hi = np.array(domain["lo"], float), np.array(domain["hi"], float)
+        self.dx = dx
+        self.counts = _counts(self.lo, self.hi, dx)
+        self.rho0, self.E, self.p_amb = spec["rho0"], spec["energy"], spec["p_ambient"]
+        self.centre = np.array(spec["centre"] if spec["centre"] is not None else 0.5 * (self.lo + self.hi))
+        self.radius = spec["radius"] * dx
+        self.gamma = physics["gas"]["gamma"]
+        # The injection weights depend on each particle's distance alone, so every rank computes
+        # the same normalisation from the few lattice points near the centre.
+        dim = len(self.lo)
+        a = np.clip(np.floor((self.centre - self.radius - self.lo) / dx - 1).astype(int), 0, self.counts - 1)
+        b = np.clip(np.ceil((self.centre + self.radius - self.lo) / dx + 1).astype(int), 0, self.counts - 1)
+        ijk = np.stack(np.meshgrid(*[np.arange(lo_, hi_ + 1) for lo_, hi_ in zip(a, b)], indexing="ij"), -1)
+        near = self.lo + (ijk.reshape(-1, dim) + 0.5) * dx
+        r = np.linalg.norm(near - self.centre, axis=1)
+        self.wsum = float((np.maximum(1.0 - r / self.radius, 0.0) ** 2).sum())
+        self.mass = self.rho0 * dx**dim
+
+    def size(self):
+        return int(np.prod(self.counts))
+
+    def points(self, start, stop):
+        x = _lattice(self.lo, self.counts, self.dx, start, stop)
+        r = np.linalg.norm(x - self.centre, axis=1)
+        w = np.maximum(1.0 - r / self.radius, 0.0) ** 2
+        u = w * self.E / (self.mass * self.wsum)
+        p = (self.gamma - 1.0) * self.rho0 * u + self.p_amb
+        return {"x": x, "v": np.zeros_like(x), "rho": np.full(len(x), self.rho0), "p": p}
+
+
+class Noh(Builder):
+    """Cold uniform gas (rho0, p_ambient) streaming towards ``centre`` at ``speed`` everywhere."""
+
+    def __init__(self, spec, dx, physics, domain):
+        self.lo, self.hi = np.array(domain["lo"], float), np.array(domain["hi"], float)
+        self.dx = dx
+        self.counts = _counts(self.lo, self.hi, dx)
+        self.rho0, self.speed, self.p_amb = spec["rho0"], spec["speed"], spec["p_ambient"]
+        self.centre = np.array(spec["centre"] if spec["centre"] is not None else 0.5 * (self.lo + self.hi))
+
+    def size(self):
+        return int(np.prod(self.counts))
+
+    def points(self, start, stop):
+        x = _lattice(self.lo, self.counts, self.dx, start, stop)
+        d = x - self.centre
+        r = np.linalg.norm(d, axis=1)
+        v = -self.speed * d / np.where(r > 0, r, 1.0)[:, None]
+        return {"x": x, "v": v, "rho": np.full(len(x), self.rho0), "p": np.full(len(x), self.p_amb)}

@@ -100,6 +100,32 @@ BUILDERS = {
         "layers": Spec("int", None, "dummy-particle layers (default: enough to fill the kernel support)",
                        check=at_least(1), nullable=True),
     }, "dummy wall particles outside the faces of a box"),
+    "shock_tube": Section({
+        "type": Spec("str"),
+        "lo": Spec("vector", doc="lower corner of the tube (m)", length="dim"),
+        "hi": Spec("vector", doc="upper corner of the tube (m)", length="dim"),
+        "x0": Spec("float", doc="position of the initial discontinuity along x (m)"),
+        "left": Section({"rho": Spec("float", check=positive), "p": Spec("float", check=positive),
+                         "v": Spec("float", 0.0)}),
+        "right": Section({"rho": Spec("float", check=positive), "p": Spec("float", check=positive),
+                          "v": Spec("float", 0.0)}),
+    }, "two uniform gas states with equal-mass particles (the left state sets the spacing dx)"),
+    "sedov": Section({
+        "type": Spec("str"),
+        "rho0": Spec("float", 1.0, "ambient density", check=positive),
+        "energy": Spec("float", 1.0, "blast energy E (J, per unit length^(3-d))", check=positive),
+        "p_ambient": Spec("float", 1e-6, "ambient pressure", check=positive),
+        "radius": Spec("float", 2.0, "injection radius in particle spacings", check=positive),
+        "centre": Spec("vector", None, "blast centre (default: the domain's centre)", length="dim", nullable=True),
+    }, "a point explosion in uniform gas filling the domain (Sedov-Taylor)"),
+    "noh": Section({
+        "type": Spec("str"),
+        "rho0": Spec("float", 1.0, "density of the inflowing gas", check=positive),
+        "speed": Spec("float", 1.0, "inflow speed towards the centre (m/s)", check=positive),
+        "p_ambient": Spec("float", 1e-6, "pressure of the cold inflow", check=positive),
+        "centre": Spec("vector", None, "implosion centre (default: the domain's centre)", length="dim",
+                       nullable=True),
+    }, "uniform cold gas streaming radially inwards everywhere (Noh 1987)"),
     "taylor_green": Section({
         "type": Spec("str"),
         "velocity": Spec("float", 1.0, "U, the vortex's peak initial speed (m/s)", check=positive),
@@ -111,6 +137,8 @@ BUILDERS = {
 }
 
 PHYSICS = Section({
+    "scheme": Spec("str", "wcsph", "wcsph: weakly compressible liquid; gas: compressible ideal gas with "
+                   "an energy equation and adaptive smoothing lengths", choices=["wcsph", "gas"]),
     "kernel": Spec("str", "wendland_c2", "smoothing kernel",
                    choices=["cubic_spline", "quintic_spline", "wendland_c2", "wendland_c4"]),
     "h_factor": Spec("float", 1.3, "h = h_factor dx", check=positive),
@@ -120,7 +148,8 @@ PHYSICS = Section({
         "type": Spec("str", "tait", "linear: p = c0^2 (rho - rho0); tait: p = B((rho/rho0)^gamma - 1)",
                      choices=["linear", "tait"]),
         "rho0": Spec("float", 1000.0, "reference density (kg/m^d)", check=positive),
-        "c0": Spec("float", doc="artificial sound speed (m/s): ~10x the largest flow speed", check=positive),
+        "c0": Spec("float", None, "artificial sound speed (m/s): ~10x the largest flow speed (wcsph)",
+                   check=positive, nullable=True),
         "gamma": Spec("float", 7.0, "Tait exponent", check=positive),
         "background_pressure": Spec("float", 0.0, "added to every pressure (Pa)"),
     }),
@@ -141,6 +170,15 @@ PHYSICS = Section({
         "hydrostatic_correction": Spec("bool", True, "Fourtakas et al. (2019) correction under gravity"),
     }, "delta-SPH density diffusion (Molteni & Colagrossi 2009); needs density: continuity",
         optional=True),
+    "gas": Section({
+        "gamma": Spec("float", 5.0 / 3.0, "adiabatic index of the ideal gas", check=positive),
+        "eta": Spec("float", 1.2, "h = eta (m / rho)^(1/d)", check=positive),
+        "alpha": Spec("float", 1.0, "artificial viscosity coefficient", check=non_negative),
+        "switch": Spec("str", "balsara", "viscosity switch: balsara (1995) or none", choices=["balsara", "none"]),
+        "conductivity": Spec("float", 1.0, "artificial conductivity alpha_u (Price 2008)", check=non_negative),
+        "h_max_factor": Spec("float", 10.0, "no h grows beyond this many times the largest initial h",
+                             check=at_least(1.0)),
+    }, "compressible SPH for an ideal gas (physics.scheme: gas)", optional=True),
     "shifting": Section({
         "coefficient": Spec("float", 2.0, "A in D = A h |v| dt (Skillen et al. 2013)", check=positive),
         "anti_clumping": Spec("float", 0.2, "R of the anti-clumping term R (W / W(dx))^4 (Lind 2012)",
@@ -183,7 +221,8 @@ PARALLEL = Section({
 })
 
 WATCHDOG = Section({
-    "density_bounds": Spec("floats", [0.5, 2.0], "allowed rho / rho0 of fluid particles (null: no bounds)",
+    "density_bounds": Spec("floats", [0.5, 2.0], "allowed rho / rho0 of liquid particles (physics.scheme "
+                           "wcsph; null: no bounds)",
                            length=2, nullable=True),
     "dt_floor": Spec("float", 1e-3, "stop when dt falls below this fraction of the first step's dt",
                      check=positive),
@@ -195,7 +234,10 @@ WATCHDOG = Section({
 
 REFERENCE = Section({
     "type": Spec("str", doc="the exact solution or experiment the case is compared with",
-                 choices=["hydrostatic", "taylor_green", "martin_moyce", "poiseuille"]),
+                 choices=["hydrostatic", "taylor_green", "martin_moyce", "poiseuille", "riemann", "sedov", "noh"]),
+    "time": Spec("float", None, "compare at this time (default: the last snapshot)", check=positive, nullable=True),
+    "window": Spec("floats", None, "the part of the domain along x compared (riemann: the tube between the "
+                   "two discontinuities)", length=2, nullable=True),
 }, optional=True)
 
 CASE = Section({
@@ -330,6 +372,24 @@ def _cross_checks(c: dict) -> None:
     ph = c["physics"]
     if ph["gravity"] is None:
         ph["gravity"] = [0.0] * dim
+    if ph["scheme"] == "gas":
+        if "gas" not in ph:
+            ph["gas"] = _validate(PHYSICS.keys["gas"], {}, "physics.gas", dim)
+        for k in ("delta_sph", "transport_velocity", "shifting"):
+            if k in ph:
+                _fail(f"physics.{k}", "is a weakly compressible remedy; physics.scheme is gas")
+        for i, b in enumerate(c["particles"]):
+            if b["type"] not in ("shock_tube", "sedov", "noh"):
+                _fail(f"particles[{i}].type", f"{b['type']} builds a liquid; physics.scheme gas takes shock_tube, "
+                      "sedov or noh")
+    else:
+        if ph["eos"]["c0"] is None:
+            _fail("physics.eos.c0", "is required (the artificial sound speed of the liquid, m/s)")
+        for i, b in enumerate(c["particles"]):
+            if b["type"] in ("shock_tube", "sedov", "noh"):
+                _fail(f"particles[{i}].type", f"{b['type']} builds a gas: set physics.scheme: gas")
+        if "gas" in ph:
+            _fail("physics.gas", "applies to physics.scheme: gas")
     if "delta_sph" in ph and ph["density"] != "continuity":
         _fail("physics.delta_sph", "density diffusion needs physics.density: continuity")
     out = c["output"]
@@ -357,10 +417,11 @@ def _cross_checks(c: dict) -> None:
                 _fail(f"particles[{i}].type", "taylor_green is a 2D vortex (dim: 2)")
             if not all(c["domain"]["periodic"]):
                 _fail("domain.periodic", "the Taylor-Green vortex needs a fully periodic domain")
-    if "fluid_block" not in kinds and "taylor_green" not in kinds:
+    if not kinds & {"fluid_block", "taylor_green", "shock_tube", "sedov", "noh"}:
         _fail("particles", "the case has no fluid (add a fluid_block or another fluid builder)")
     kappa = {"cubic_spline": 2.0, "quintic_spline": 3.0}.get(ph["kernel"], 2.0)
-    radius = kappa * ph["h_factor"] * c["length"] / c["resolution"]
+    h_factor = ph["gas"]["eta"] if ph["scheme"] == "gas" else ph["h_factor"]
+    radius = kappa * h_factor * c["length"] / c["resolution"]
     for d in range(dim):
         if c["domain"]["periodic"][d] and hi[d] - lo[d] < 2.0 * radius:
             _fail("resolution", f"too coarse: the kernel support {radius:g} m is more than half the "

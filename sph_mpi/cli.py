@@ -57,6 +57,8 @@ def run_parser() -> argparse.ArgumentParser:
                    help="override a case key, e.g. --set resolution=40 --set physics.viscosity.alpha=0.05")
     p.add_argument("--restart", metavar="FILE",
                    help="continue from a checkpoint (on any number of ranks); physics must not change")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace the snapshots and checkpoints of an earlier run in the output folder")
     p.add_argument("--check", action="store_true",
                    help="validate the case and print the stages and fields the run would use; run nothing")
     p.add_argument("--threads", type=int, default=1, metavar="T",
@@ -137,7 +139,7 @@ def run_main(argv) -> int:
         raise CaseError(f"--restart: no such file: {args.restart}")
     output = args.output or (os.path.dirname(os.path.abspath(args.restart)) if args.restart
                              else f"runs/{case['name']}")
-    sim = Simulation(case, comm, output)
+    sim = Simulation(case, comm, output, overwrite=args.overwrite)
     if args.quiet:
         import logging
 

@@ -33,7 +33,7 @@ from .case import check_restart_compatible, dump_case, parse_yaml, validate
 from .decomposition import Decomposition, Domain
 from .errors import CaseError, UnstableError
 from .fields import FIELDS, FLUID, WALL, ParticleState
-from .integrator import drift, kick_scalar, kick_vector, max_speed_and_acceleration, stable_dt
+from .integrator import drift, kick_scalar, kick_vector
 from .io import SnapshotError, read_snapshot, slab, write_snapshot
 from .io.xdmf import SnapshotEntry, write_xdmf
 from .log import get_logger
@@ -51,7 +51,7 @@ STOP_SIGNALS = (signal.SIGTERM, signal.SIGUSR1, signal.SIGINT)
 class Simulation:
     """One run of one case on a communicator."""
 
-    def __init__(self, case: dict, comm=None, output_dir: str | os.PathLike | None = None):
+    def __init__(self, case: dict, comm=None, output_dir: str | os.PathLike | None = None, overwrite: bool = False):
         self.comm = comm if comm is not None else MPI.COMM_WORLD
         self.case = case
         self.scheme = build_scheme(case)
@@ -62,6 +62,7 @@ class Simulation:
         self.state = ParticleState(case["dim"], self.scheme.fields, self.scheme.conserved)
         self.nl = NeighbourList()
         self.output_dir = Path(output_dir) if output_dir is not None else None
+        self.overwrite = overwrite
         self.t = 0.0
         self.step = 0
         self.dt = 0.0
@@ -87,6 +88,8 @@ class Simulation:
         self._backup = None     # the last state the watchdog passed: (t, step, dt, conserved rows)
         self._dt_first = None
         self._budget0 = None    # energy and momentum when this run started
+        self.h_reach = 1.2      # variable h: the neighbour list reaches kappa h_reach max(h_i, h_j)
+        self._h_cap = None      # variable h: no h grows beyond h_max_factor x the largest initial h
 
     # ------------------------------------------------------------------ set-up
     def _output_fields(self) -> list[str]:
@@ -118,9 +121,14 @@ class Simulation:
             return np.concatenate([p[f] for p in parts])
 
         rho = cat("rho")
-        rows = {"id": cat("id"), "kind": cat("kind"), "x": cat("x"), "v": cat("v"), "m": rho * sch.dx**dim}
+        # equal-mass gas states give their masses; lattices of spacing dx have m = rho dx^d
+        m = cat("m") if all("m" in p for p in parts) else rho * sch.dx**dim
+        rows = {"id": cat("id"), "kind": cat("kind"), "x": cat("x"), "v": cat("v"), "m": m}
         if "rho" in sch.conserved:  # integrated (continuity); under summation it is recomputed
             rows["rho"] = rho
+        if sch.variable_h:  # gas: u from the EOS, and a first h from the lattice density
+            rows["u"] = cat("p") / ((sch.gamma - 1.0) * rho)
+            rows["h"] = self.case["physics"]["gas"]["eta"] * (m / rho) ** (1.0 / dim)
         for f in sch.conserved:  # rates (a, drho, ...) are zero until the first evaluation at t = 0
             if f not in rows:
                 rows[f] = np.zeros((len(rho), dim) if FIELDS[f].vector else len(rho), dtype=FIELDS[f].dtype)
@@ -138,11 +146,13 @@ class Simulation:
         """Build the initial particles, partition them, and evaluate the rates at t = 0."""
         t0 = time.perf_counter()
         if self.output_dir is not None:
+            self._claim_output()
             self._prepare_output()
         self._distribute(self._initial_rows())
         if self.scheme.transport:
             transport_velocity(self.state["vt"], self.state["v"], self.state["at"], self.state["kind"],
                                self.state.n_owned, 0.0)
+        self._predict(0.0)
         self._exchange(reorder=True)
         self._run_stages(0.0)
         self.dt = self._next_dt()
@@ -183,6 +193,30 @@ class Simulation:
             self._rebuild_series()
 
     # ------------------------------------------------------------------ stepping
+    def _reach(self) -> float:
+        """The interaction radius the halo, the cells and the neighbour list must cover."""
+        sch, st = self.scheme, self.state
+        if not sch.variable_h:
+            return sch.radius
+        hmax = float(st.owned("h").max()) if st.n_owned else 0.0
+        if self.comm.size > 1:
+            hmax = self.comm.allreduce(hmax, op=MPI.MAX)
+        if self._h_cap is None:
+            self._h_cap = self.case["physics"]["gas"]["h_max_factor"] * hmax
+        radius = sch.kernel.kappa * self.h_reach * hmax
+        try:
+            self.domain.check_radius(radius)
+        except ValueError as exc:
+            raise CaseError(f"smoothing lengths grew too large for the periodic box: {exc}") from None
+        return radius
+
+    def _predict(self, half_dt: float) -> None:
+        """predicted = quantity + rate dt/2 (the quantity itself at t = 0)."""
+        st, n = self.state, self.state.n_owned
+        for pred, q, rate in self.scheme.predict:
+            st.owned(pred)[:] = st.owned(q)
+            (kick_vector if st[q].ndim == 2 else kick_scalar)(st[pred], st[rate], st["kind"], n, half_dt)
+
     def _exchange(self, reorder: bool = False) -> None:
         """Migrate, [reorder], halo plan and exchange, cell list, neighbour list."""
         st, sch, tm = self.state, self.scheme, self.timers
@@ -198,38 +232,62 @@ class Simulation:
             st.set_owned(rows)
         t1 = time.perf_counter()
         tm["migrate"] += t1 - t0
+        radius = self._reach()
         if reorder or self.step % REORDER_EVERY == 0:
-            order = cell_order(st.owned("x"), st.owned("id"), st.n_owned, self.domain.lo, sch.radius)
+            order = cell_order(st.owned("x"), st.owned("id"), st.n_owned, self.domain.lo, radius)
             st.permute_owned(order)
-        plan = self.dec.halo_plan(st.owned("x"), st.n_owned, sch.radius)
+        plan = self.dec.halo_plan(st.owned("x"), st.n_owned, radius)
         st.set_ghost_count(plan.n_ghost)
         plan.exchange(st.capacity_arrays(sch.halo_fields), shifted="x")
         self.halo = plan
         t2 = time.perf_counter()
         tm["halo"] += t2 - t1
-        grid = CellGrid(self.domain.lo, sch.radius, st["x"], st["id"])
-        self.nl.build(grid, st["x"], st.n_owned, radius=sch.radius)
+        grid = CellGrid(self.domain.lo, radius, st["x"], st["id"])
+        if sch.variable_h:
+            reach = self.h_reach * st["h"]
+            self.nl.build(grid, st["x"], st.n_owned, h=reach, kappa=sch.kernel.kappa)
+            for stage in sch.stages:
+                if stage.reports:  # how far each h may grow: the list holds everyone within that
+                    stage.reach = np.minimum(reach[: st.n_owned], self._h_cap)
+        else:
+            self.nl.build(grid, st["x"], st.n_owned, radius=radius)
         tm["neighbours"] += time.perf_counter() - t2
 
     def _run_stages(self, dt: float) -> None:
         st, tm = self.state, self.timers
-        for item in self.scheme.program:
-            t0 = time.perf_counter()
-            if item[0] == "halo":
-                self.halo.exchange(st.capacity_arrays(item[1]), shifted="x")
-                tm["halo"] += time.perf_counter() - t0
-                continue
-            stage, on_ghosts = item[1], item[2]
-            stage.run(StepData(st, self.nl, st.n_total if on_ghosts else st.n_owned, dt, self.t))
-            tm[stage.name] += time.perf_counter() - t0
+        for attempt in range(6):
+            for item in self.scheme.program:
+                t0 = time.perf_counter()
+                if item[0] == "halo":
+                    self.halo.exchange(st.capacity_arrays(item[1]), shifted="x")
+                    tm["halo"] += time.perf_counter() - t0
+                    continue
+                stage, on_ghosts = item[1], item[2]
+                stage.run(StepData(st, self.nl, st.n_total if on_ghosts else st.n_owned, dt, self.t))
+                tm[stage.name] += time.perf_counter() - t0
+                if stage.reports:
+                    code = stage.status()
+                    if self.comm.size > 1:
+                        code = self.comm.allreduce(code, op=MPI.MAX)
+                    if code == 2:
+                        self._unstable(f"the smoothing-length iteration did not converge at step {self.step}, "
+                                       f"t = {self.t:.6g} s")
+                    if code == 1:
+                        break  # some h needs a longer reach than the neighbour list has
+            else:
+                if attempt:
+                    self.h_reach = max(1.2, self.h_reach / 1.25)  # ease back once it fits again
+                return
+            self.h_reach *= 1.25
+            self._exchange()
+        self._unstable(f"smoothing lengths kept outgrowing the neighbour search at step {self.step}, "
+                       f"t = {self.t:.6g} s (h reached h_max_factor times the initial h?)")
 
     def _next_dt(self) -> float:
         """Global dt, from one Allreduce MIN that also carries the max load, a stop signal seen
         by any rank, and the watchdog's verdict; stops the run if the watchdog objects."""
         st, sch = self.state, self.scheme
-        n = st.n_owned
-        vmax, amax = max_speed_and_acceleration(st["v"], st["a"], st["kind"], n)
-        limits = stable_dt(sch.h, sch.c0, vmax, amax, sch.nu, sch.cfl)
+        limits = sch.dt_limits(st)
         stable = min(limits.values())
         local_dt = stable if sch.dt_fixed is None else sch.dt_fixed
         load = float(self._weights(st.owned("kind")).sum())
@@ -303,6 +361,7 @@ class Simulation:
         drift(st["x"], st["vt"] if sch.transport else st["v"], kind, n, dt)
         if sch.shifting:
             kick_vector(st["x"], st["vs"], kind, n, dt)  # x += v_s dt
+        self._predict(0.5 * dt)
         tm["integrate"] += time.perf_counter() - t0
         self.step += 1
         self.t += dt
@@ -391,6 +450,24 @@ class Simulation:
                  f"{rate:.0f} steps/s  ETA {eta:.0f} s")
 
     # ------------------------------------------------------------------ output
+    RUN_FILES = ("snapshot_*.h5", "checkpoint_*.h5", "snapshots.xdmf", "summary.json", "case.yaml")
+
+    def _claim_output(self) -> None:
+        """A fresh run never mixes its files with another run's: refuse, or with --overwrite remove
+        that run's files (and nothing else) first."""
+        old = []
+        if self.comm.rank == 0 and self.output_dir.is_dir():
+            old = sorted(str(p) for pat in self.RUN_FILES[:2] for p in self.output_dir.glob(pat))
+        old = self.comm.bcast(old)
+        if old and not self.overwrite:
+            raise CaseError(f"output folder {self.output_dir} already holds a run ({os.path.basename(old[0])}, ...): "
+                            "choose another --output, continue it with --restart, or replace it with --overwrite")
+        if old and self.comm.rank == 0:
+            for pat in self.RUN_FILES:
+                for p in self.output_dir.glob(pat):
+                    p.unlink()
+        self.comm.Barrier()
+
     def _prepare_output(self) -> None:
         if self.comm.rank == 0:
             self.output_dir.mkdir(parents=True, exist_ok=True)

@@ -43,6 +43,8 @@ _REGISTRY = [
     Field("vt", "transport_velocity", "f8", True, "m/s", "transport velocity (Adami 2013)"),
     Field("at", "transport_acceleration", "f8", True, "m/s^2", "background-pressure acceleration (Adami 2013)"),
     Field("u", "internal_energy", "f8", False, "J/kg", "specific internal energy"),
+    Field("vp", "predicted_velocity", "f8", True, "m/s", "v predicted to the force evaluation's time"),
+    Field("up", "predicted_internal_energy", "f8", False, "J/kg", "u predicted to the force evaluation's time"),
     Field("du", "internal_energy_rate", "f8", False, "J/kg/s", "du/dt"),
     Field("h", "smoothing_length", "f8", False, "m", "smoothing length"),
     Field("omega", "grad_h_term", "f8", False, "1", "grad-h correction Omega (Springel & Hernquist 2002)"),

@@ -18,9 +18,9 @@ import numpy as np
 
 from .builders import make_builders
 from .fields import WALL
-from .integrator import kick_scalar
+from .integrator import kick_scalar, max_speed_and_acceleration, stable_dt
 from .kernels import get_kernel
-from .physics import shifting, tvf, wcsph
+from .physics import gas, shifting, tvf, wcsph
 
 EOS_CODES = {"linear": wcsph.EOS_LINEAR, "tait": wcsph.EOS_TAIT}
 
@@ -42,9 +42,13 @@ class Stage:
     gathers: tuple = ()
     writes: tuple = ()
     per_row = False  # a pure per-row map: may run on ghost rows when its reads are current there
+    reports = False  # run() leaves a status (status()) that the driver must agree on over all ranks
 
     def describe(self) -> str:
         return self.name
+
+    def status(self) -> int:
+        return 0
 
     def run(self, s: StepData) -> None:  # pragma: no cover - every stage overrides it
         raise NotImplementedError
@@ -72,23 +76,27 @@ class DensitySummation(_KernelStage):
 
 class Continuity(_KernelStage):
     name = "continuity"
-    reads = ("kind",)
+    reads = ("kind", "m")
     gathers = ("x", "v", "m", "rho", "kind")
-    writes = ("drho",)
 
-    def __init__(self, kernel, h, eos, gravity, delta=0.0, hydrostatic=True):
+    def __init__(self, kernel, h, eos, gravity, delta=0.0, hydrostatic=True, number_density=False):
         super().__init__(kernel, h)
         self.delta = float(delta)
         self.c0, self.rho0 = eos["c0"], eos["rho0"]
         self.g = np.asarray(gravity, float) if hydrostatic else np.zeros(len(gravity))
+        self.number_density = bool(number_density)  # fused: rhon from the same pair loop
+        self.writes = ("drho", "rhon") if number_density else ("drho",)
 
     def describe(self):
-        return f"continuity + delta-SPH (delta {self.delta:g})" if self.delta else "continuity"
+        text = f"continuity + delta-SPH (delta {self.delta:g})" if self.delta else "continuity"
+        return text + (", and number_density (rhon_i = m_i sum_j W_ij) in the same pass" if self.number_density
+                       else "")
 
     def run(self, s):
         st = s.state
+        rhon = st["rhon"] if self.number_density else st["drho"]  # unused without the flag
         wcsph.continuity(st["x"], st["v"], st["m"], st["rho"], st["kind"], s.nl.start, s.nl.nbr, *self.kargs,
-                         s.n, self.delta, self.c0, self.rho0, self.g, st["drho"])
+                         s.n, self.delta, self.c0, self.rho0, self.g, st["drho"], self.number_density, rhon)
 
 
 class CloseDensity(Stage):
@@ -181,23 +189,17 @@ class Momentum(_KernelStage):
 
 
 class NumberDensity(_KernelStage):
-    """rho_i = m_i sum_j W_ij into ``target``: rho itself, or rhon beside an integrated rho."""
-
     name = "number_density"
     reads = ("kind", "m")
     gathers = ("x",)
-
-    def __init__(self, kernel, h, target="rho"):
-        super().__init__(kernel, h)
-        self.target = target
-        self.writes = (target,)
+    writes = ("rho",)
 
     def describe(self):
-        return f"number_density ({self.target}_i = m_i sum_j W_ij, Adami 2013)"
+        return "number_density (rho_i = m_i sum_j W_ij, Adami 2013)"
 
     def run(self, s):
         st = s.state
-        tvf.number_density(st["x"], st["m"], st["kind"], s.nl.start, s.nl.nbr, *self.kargs, s.n, st[self.target])
+        tvf.number_density(st["x"], st["m"], st["kind"], s.nl.start, s.nl.nbr, *self.kargs, s.n, st["rho"])
 
 
 class MomentumTVF(_KernelStage):
@@ -214,6 +216,7 @@ class MomentumTVF(_KernelStage):
         self.walls, self.wall_viscous = walls, bool(walls and no_slip)
         self.volume = volume  # the density that gives particle volumes V = m / rho
         self.gathers = ("x", "v", "vt", "m", volume, "p", "kind") + (("vw",) if walls else ())
+        self._v2 = np.zeros(0)  # per-row V^2: scratch
 
     def describe(self):
         return (f"momentum_tvf: pressure{' - neighbour average (BQL 2009)' if self.subtract_average else ''}, "
@@ -223,7 +226,10 @@ class MomentumTVF(_KernelStage):
     def run(self, s):
         st = s.state
         vw = st["vw"] if self.walls else st["v"]
-        tvf.momentum_tvf(st["x"], st["v"], st["vt"], vw, st["m"], st[self.volume], st["p"], st["kind"], s.nl.start,
+        if self._v2.shape[0] < st.n_total:
+            self._v2 = np.empty(2 * st.n_total)
+        tvf.volume_squared(st["m"], st[self.volume], st.n_total, self._v2)
+        tvf.momentum_tvf(st["x"], st["v"], st["vt"], vw, st["m"], st[self.volume], self._v2, st["p"], st["kind"], s.nl.start,
                          s.nl.nbr, *self.kargs, s.n, self.nu, self.pb, self.wall_viscous, self.subtract_average,
                          self.g, st["a"], st["at"])
 
@@ -249,6 +255,95 @@ class ParticleShifting(_KernelStage):
                                    *self.kargs, s.n, self.dx, self.A, self.R, self.surface, st["vs"])
 
 
+class DensityAndSmoothingLength(_KernelStage):
+    """Solve h and rho together per particle (Newton); Omega, div v and curl v at the solution
+    (of the predicted velocity vp).
+
+    status(): 1 if some h reached the neighbour list's reach (the driver widens it and repeats
+    the step's exchange), 2 if an iteration did not converge.
+    """
+
+    name = "density_and_h"
+    reads = ("kind", "m")
+    gathers = ("x", "vp", "m", "kind")
+    writes = ("h", "rho", "omega", "divv", "curlv")
+    reports = True
+
+    def __init__(self, kernel, eta):
+        self.k, self.eta = kernel, float(eta)
+        self.reach = None  # the h each row may grow to: set by the driver with the neighbour list
+        self._flag = np.zeros(0, np.int8)
+
+    def describe(self):
+        return f"density_and_h: rho = sum m W(h_i), h = {self.eta:g} (m / rho)^(1/d), grad-h Omega, div v, curl v"
+
+    def run(self, s):
+        st = s.state
+        if self._flag.shape[0] < s.n:
+            self._flag = np.zeros(2 * s.n, np.int8)
+        gas.density_and_h(st["x"], st["vp"], st["m"], st["h"], st["kind"], s.nl.start, s.nl.nbr, self.k.code,
+                          self.k.dim, self.k.sigma, s.n, self.eta, self.reach, 1e-8, 50, st["rho"], st["omega"],
+                          st["divv"], st["curlv"], self._flag)
+        self._n = s.n
+
+    def status(self):
+        return int(self._flag[: self._n].max()) if self._n else 0
+
+
+class IdealGas(Stage):
+    name = "ideal_gas"
+    reads = ("rho", "up", "kind")
+    writes = ("p", "cs")
+    per_row = True
+
+    def __init__(self, gamma):
+        self.gamma = float(gamma)
+
+    def describe(self):
+        return f"ideal_gas: p = (gamma - 1) rho u, gamma {self.gamma:g}"
+
+    def run(self, s):
+        st = s.state
+        gas.ideal_gas(st["rho"], st["up"], st["kind"], s.n, self.gamma, st["p"], st["cs"])
+
+
+class ViscositySwitch(Stage):
+    name = "viscosity_switch"
+    reads = ("divv", "curlv", "cs", "h", "kind")
+    writes = ("alpha",)
+    per_row = True
+
+    def __init__(self, alpha, switch):
+        self.alpha, self.switch = float(alpha), switch == "balsara"
+
+    def describe(self):
+        return f"viscosity_switch: alpha {self.alpha:g}" + (" x Balsara (1995) factor" if self.switch else "")
+
+    def run(self, s):
+        st = s.state
+        gas.balsara(st["divv"], st["curlv"], st["cs"], st["h"], st["kind"], s.n, self.alpha, self.switch, st["alpha"])
+
+
+class GasForces(Stage):
+    name = "gas_forces"
+    reads = ("kind",)
+    gathers = ("x", "vp", "m", "rho", "p", "cs", "h", "omega", "up", "alpha", "kind")
+    writes = ("a", "du", "vsig")
+
+    def __init__(self, kernel, alpha_u):
+        self.k, self.alpha_u = kernel, float(alpha_u)
+
+    def describe(self):
+        return ("gas_forces: grad-h pressure force and p dV work, Monaghan viscosity, conductivity "
+                f"(alpha_u {self.alpha_u:g}), signal speeds")
+
+    def run(self, s):
+        st = s.state
+        gas.gas_forces(st["x"], st["vp"], st["m"], st["rho"], st["p"], st["cs"], st["h"], st["omega"], st["up"],
+                       st["alpha"], st["kind"], s.nl.start, s.nl.nbr, self.k.code, self.k.dim, self.k.sigma, s.n,
+                       self.alpha_u, st["a"], st["du"], st["vsig"])
+
+
 @dataclass
 class Scheme:
     """The stages of a case and everything the driver needs to step them."""
@@ -270,16 +365,32 @@ class Scheme:
     has_walls: bool
     transport: bool = False         # advect with v~ = v + a_b dt/2 (Adami 2013) instead of v
     shifting: bool = False          # add the shifting velocity v_s at the drift (Lind 2012)
+    variable_h: bool = False        # per-particle h: the neighbour reach follows max h
+    gamma: float = 0.0
+    # (predicted, quantity, rate): after the drift, predicted = quantity + rate dt/2, so that the
+    # stages see v and u at the new time (Springel 2005): the gas's p dV work and viscous
+    # heating are then second order and total energy is conserved to O(dt^2)
+    predict: list = field(default_factory=list)
     builders: list = field(default_factory=list)
     halo_fields: list[str] = field(default_factory=list)   # sent at the exchange point
     program: list = field(default_factory=list)            # ("halo", fields) | ("stage", Stage, on_ghosts)
     output_fields: list[str] = field(default_factory=list)
 
+    def dt_limits(self, st) -> dict[str, float]:
+        """This rank's stable time step limits, by name."""
+        n = st.n_owned
+        if self.variable_h:
+            return {"courant": gas.courant_dt(st["h"], st["vsig"], st["a"], st["kind"], n, self.cfl)}
+        vmax, amax = max_speed_and_acceleration(st["v"], st["a"], st["kind"], n)
+        return stable_dt(self.h, self.c0, vmax, amax, self.nu, self.cfl)
+
     def describe(self) -> list[str]:
         lines = [f"kick: {', '.join(q for q, _ in self.kicks)} += dt/2 rate"]
         if self.transport:
             lines.append("transport velocity: v~ = v + a_b dt/2")
-        lines += [f"drift: x += ({'v~' if self.transport else 'v'}{' + v_s' if self.shifting else ''}) dt",
+        lines += [f"drift: x += ({'v~' if self.transport else 'v'}{' + v_s' if self.shifting else ''}) dt"]
+        lines += [f"predict: {p} = {q} + dt/2 {r}" for p, q, r in self.predict]
+        lines += [
                  f"exchange: migrate, halo of {', '.join(self.halo_fields)}, cell list, neighbour list"]
         for item in self.program:
             if item[0] == "halo":
@@ -287,8 +398,12 @@ class Scheme:
             else:
                 lines.append(item[1].describe() + (" [owned and ghost rows]" if item[2] else ""))
         lines.append(f"kick: {', '.join(q for q, _ in self.closes)} += dt/2 rate")
-        lines.append("dt = min(CFL, viscous, force limits) over all ranks" if self.dt_fixed is None
-                     else f"dt = {self.dt_fixed:g} s (fixed)")
+        if self.dt_fixed is not None:
+            lines.append(f"dt = {self.dt_fixed:g} s (fixed)")
+        elif self.variable_h:
+            lines.append(f"dt = min over particles of {self.cfl:g} h / v_sig and 0.25 sqrt(h / |a|), all ranks")
+        else:
+            lines.append("dt = min(CFL, viscous, force limits) over all ranks")
         return lines
 
 
@@ -323,8 +438,33 @@ def plan_exchanges(stages: list[Stage], always: tuple = ("x", "id", "kind")):
     return initial, program
 
 
+def build_gas_scheme(case: dict) -> Scheme:
+    """Compressible SPH: density and h, EOS, viscosity switch, forces; u integrated like v."""
+    dim, ph, g = case["dim"], case["physics"], case["physics"]["gas"]
+    dx = case["length"] / case["resolution"]
+    kernel = get_kernel(ph["kernel"], dim)
+    stages = [DensityAndSmoothingLength(kernel, g["eta"]), IdealGas(g["gamma"]),
+              ViscositySwitch(g["alpha"], g["switch"]), GasForces(kernel, g["conductivity"])]
+    fields = ["id", "kind", "x", "v", "m", "u", "h", "rho", "p", "cs", "omega", "divv", "curlv", "alpha",
+              "a", "du", "vsig", "vp", "up"]
+    # vp and up are formed before the exchange point and read after it: they travel with the particles
+    conserved = ["id", "kind", "x", "v", "m", "u", "h", "a", "du", "vp", "up"]
+    h = g["eta"] * dx
+    scheme = Scheme(dim=dim, kernel=kernel, h=h, dx=dx, radius=kernel.support(h), c0=0.0, nu=0.0,
+                    cfl=case["time"]["cfl"], dt_fixed=case["time"]["dt"], fields=fields, conserved=conserved,
+                    kicks=[("v", "a"), ("u", "du")], closes=[("v", "a"), ("u", "du")], stages=stages,
+                    has_walls=False, variable_h=True, gamma=g["gamma"], builders=make_builders(case),
+                    predict=[("vp", "v", "a"), ("up", "u", "du")])
+    # h must reach the ghosts before the neighbour list is built (the pair reach is max(h_i, h_j))
+    scheme.halo_fields, scheme.program = plan_exchanges(stages, always=("x", "id", "kind", "h"))
+    scheme.output_fields = ["id", "kind", "x", "v", "rho", "p", "m", "u", "h"]
+    return scheme
+
+
 def build_scheme(case: dict) -> Scheme:
-    """The stages a case asks for, in the order of a weakly compressible step."""
+    """The stages a case asks for, in the order of a weakly compressible (or gas) step."""
+    if case["physics"]["scheme"] == "gas":
+        return build_gas_scheme(case)
     dim, ph = case["dim"], case["physics"]
     dx = case["length"] / case["resolution"]
     kernel = get_kernel(ph["kernel"], dim)
@@ -352,7 +492,8 @@ def build_scheme(case: dict) -> Scheme:
     else:
         delta = ph["delta_sph"] if "delta_sph" in ph else None
         stages.append(Continuity(kernel, h, eos, gravity, delta["delta"] if delta else 0.0,
-                                 delta["hydrostatic_correction"] if delta else True))
+                                 delta["hydrostatic_correction"] if delta else True,
+                                 number_density=transport))
         stages.append(CloseDensity())
         conserved += ["rho", "drho"]
         fields += ["drho"]
@@ -363,8 +504,9 @@ def build_scheme(case: dict) -> Scheme:
         fields.append("vw")
     if transport:
         volume = "rho"
-        if ph["density"] == "continuity":  # pressure from the integrated rho, volumes from the particles
-            stages.append(NumberDensity(kernel, h, "rhon"))
+        if ph["density"] == "continuity":
+            # pressure from the integrated rho; volumes from the particles (rhon, computed by the
+            # continuity stage in the same pass)
             fields.append("rhon")
             volume = "rhon"
         tv = ph["transport_velocity"]

@@ -44,7 +44,8 @@ def run_one(case_name, resolution, ranks, sets, out, timeout, steps=None):
     env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
     env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
     env.setdefault("OMPI_MCA_rmaps_base_oversubscribe", "1")
-    cmd = [sys.executable, "-m", "sph_mpi", case_name, "--set", f"resolution={resolution}", "--output", str(out), "-q"]
+    cmd = [sys.executable, "-m", "sph_mpi", case_name, "--set", f"resolution={resolution}", "--output", str(out), "-q",
+           "--overwrite"]
     for s in sets:
         cmd += ["--set", s]
     if steps is not None:

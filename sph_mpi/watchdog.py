@@ -3,7 +3,7 @@
 Every step the owned rows are scanned (one numba pass) for
 
     non-finite values      of position, velocity, acceleration or density
-    density out of bounds  rho / rho0 outside ``watchdog.density_bounds`` (fluid rows)
+    density out of bounds  rho / rho0 outside ``watchdog.density_bounds`` (fluid rows, WCSPH)
     leaving the domain     a fluid particle outside the domain box along an open axis
     passing through a wall a fluid particle inside a wall's dummy-particle layers: past the
                            centres of the first layer, half a particle spacing beyond the face
@@ -74,7 +74,8 @@ class Watchdog:
     def __init__(self, case, scheme, domain):
         w = case["watchdog"]
         rho0 = case["physics"]["eos"]["rho0"]
-        b = w["density_bounds"]
+        # bounds relative to a liquid's rest density; a gas is compressed many times by design
+        b = w["density_bounds"] if case["physics"]["scheme"] == "wcsph" else None
         self.rho_lo, self.rho_hi = (-np.inf, np.inf) if b is None else (b[0] * rho0, b[1] * rho0)
         self.dom_lo = np.where(domain.periodic, -np.inf, domain.lo)
         self.dom_hi = np.where(domain.periodic, np.inf, domain.hi)

@@ -38,7 +38,7 @@ def density_summation(x, m, kind, start, nbr, code, dim, sigma, h, n, rho):
 
 @njit(cache=True, parallel=True)
 def continuity(x, v, m, rho, kind, start, nbr, code, dim, sigma, h, n,
-               delta, c0, rho0, gravity, drho):
+               delta, c0, rho0, gravity, drho, with_number_density, rhon):
     """d rho_i / dt = sum_j m_j (v_i - v_j) . grad_i W_ij  [+ delta-SPH diffusion]  (fluid rows).
 
     With delta > 0, the density diffusion of Molteni & Colagrossi (2009) with the hydrostatic
@@ -49,8 +49,12 @@ def continuity(x, v, m, rho, kind, start, nbr, code, dim, sigma, h, n,
     the Tait EOS the exact difference rho0 [(1 + rho0 g . r_ji / B)^(1/gamma) - 1] differs from
     this by about (gamma - 1) g r / (2 c0^2) of itself over a kernel's reach -- 1e-3 of rho^H,
     1e-7 rho0, in the bundled dam break -- and would cost a pow per pair.)
+
+    With ``with_number_density`` the same pass also gives rhon_i = m_i sum_j W_ij (the
+    transport-velocity formulation's particle volumes), sparing a second walk of the neighbours.
     """
     fac = sigma / h ** (dim + 1)
+    fac_w = sigma / h**dim
     inv_h = 1.0 / h
     eta2 = 0.01 * h * h
     dch = delta * h * c0
@@ -60,6 +64,7 @@ def continuity(x, v, m, rho, kind, start, nbr, code, dim, sigma, h, n,
             continue
         s = 0.0
         diff = 0.0
+        sw = shape(code, dim, 0.0) if with_number_density else 0.0  # the particle's own W(0)
         for k in range(start[i], start[i + 1]):
             j = nbr[k]
             r2 = 0.0
@@ -75,10 +80,14 @@ def continuity(x, v, m, rho, kind, start, nbr, code, dim, sigma, h, n,
             r = np.sqrt(r2)
             dw = fac * shape_slope(code, dim, r * inv_h)  # W'(r) < 0
             s += m[j] * vr * dw / r
+            if with_number_density:
+                sw += shape(code, dim, r * inv_h)
             if dch > 0.0 and kind[j] == FLUID:
                 # r_ji . grad_i W_ij = -r W'(r)
                 diff += (rho[j] - rho[i] - hydro * gr) * (-r * dw) / (r2 + eta2) * (m[j] / rho[j])
         drho[i] = s + 2.0 * dch * diff
+        if with_number_density:
+            rhon[i] = m[i] * fac_w * sw
 
 
 @njit(cache=True, parallel=True)

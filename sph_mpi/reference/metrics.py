@@ -109,8 +109,138 @@ def martin_moyce(case, run_dir, window=(1.0, 2.6)) -> dict:
             "front_relative": rel.tolist(), "front_T": use[:, 0].tolist()}
 
 
+def _tube(case):
+    b = next(b for b in case["particles"] if b["type"] == "shock_tube")
+    return b, case["physics"]["gas"]["gamma"]
+
+
+def _at_time(case, run_dir):
+    """The snapshot at reference.time (or the last one)."""
+    want = case["reference"].get("time")
+    files = snapshots(run_dir)
+    if not files:
+        raise FileNotFoundError(f"no snapshots in {run_dir}")
+    if want is None:
+        return read_snapshot(files[-1])
+    best = min(files, key=lambda f: abs(read_snapshot(f, fields=["id"]).time - want))
+    return read_snapshot(best)
+
+
+def riemann(case, run_dir) -> dict:
+    """L1 (mean absolute error per particle) of rho, u and p against the exact Riemann solution,
+    over the particles with x in reference.window, at reference.time (or the last snapshot)."""
+    from .riemann import riemann as exact_riemann
+
+    b, gamma = _tube(case)
+    s = _at_time(case, run_dir)
+    x = s.fields["position"][:, 0]
+    lo, hi = case["reference"]["window"] or (b["lo"][0], b["hi"][0])
+    sel = (x >= lo) & (x <= hi)
+    left = (b["left"]["rho"], b["left"]["v"], b["left"]["p"])
+    right = (b["right"]["rho"], b["right"]["v"], b["right"]["p"])
+    rho, u, p = exact_riemann(x[sel], s.time, left, right, gamma, b["x0"])
+    return {"error_l1_density": float(np.abs(s.fields["density"][sel] - rho).mean()),
+            "error_l1_velocity": float(np.abs(s.fields["velocity"][sel, 0] - u).mean()),
+            "error_l1_pressure": float(np.abs(s.fields["pressure"][sel] - p).mean()),
+            "particles_compared": int(sel.sum()), "time": s.time}
+
+
+# Sedov-Taylor similarity constant xi0 of R = xi0 (E t^2 / rho0)^(1/(d+2)) (shared/reference).
+SEDOV_XI = {(2, 5.0 / 3.0): 1.1538, (3, 5.0 / 3.0): 1.1517, (2, 1.4): 1.0040, (3, 1.4): 1.0328}
+
+
+def radial_profile(x, centre, q, edges):
+    """Mean of q in radial shells (NaN where a shell is empty)."""
+    r = np.linalg.norm(x - centre, axis=1)
+    k = np.digitize(r, edges) - 1
+    ok = (k >= 0) & (k < len(edges) - 1)
+    tot = np.bincount(k[ok], q[ok], len(edges) - 1)
+    cnt = np.bincount(k[ok], None, len(edges) - 1)
+    with np.errstate(invalid="ignore"):
+        return tot / cnt
+
+
+def peak_radius(r_mid, rho):
+    """Radius of the profile's maximum, refined by a parabola through the three bins around it."""
+    good = np.isfinite(rho)
+    r_mid, rho = r_mid[good], rho[good]
+    k = int(np.argmax(rho))
+    if 0 < k < len(rho) - 1:
+        y0, y1, y2 = rho[k - 1], rho[k], rho[k + 1]
+        den = y0 - 2 * y1 + y2
+        if den < 0:
+            return float(r_mid[k] + 0.5 * (y0 - y2) / den * (r_mid[k + 1] - r_mid[k])), float(y1)
+    return float(r_mid[k]), float(rho[k])
+
+
+def shock_radius(r_mid, rho, ambient):
+    """Where the profile, coming in from outside, first crosses halfway between the ambient
+    density and its peak: the middle of the smoothed jump (for a plateau behind the shock)."""
+    good = np.isfinite(rho)
+    r_mid, rho = r_mid[good], rho[good]
+    k = int(np.argmax(rho))
+    half = 0.5 * (rho[k] + ambient)
+    for i in range(len(rho) - 1, k, -1):
+        if rho[i - 1] >= half > rho[i]:
+            t = (half - rho[i]) / (rho[i - 1] - rho[i])
+            return float(r_mid[i] + t * (r_mid[i - 1] - r_mid[i])), float(rho[k])
+    return float(r_mid[k]), float(rho[k])
+
+
+def _centre(case, b):
+    return np.asarray(b["centre"] if b["centre"] is not None else
+                      0.5 * (np.asarray(case["domain"]["lo"]) + np.asarray(case["domain"]["hi"])))
+
+
+def sedov(case, run_dir) -> dict:
+    """Shock radius against R = xi0 (E t^2 / rho0)^(1/(d+2)), peak density, total energy drift.
+
+    The shock radius is that of the peak of the shell-averaged density (the usual SPH measure:
+    the kernel smears the jump over ~2h, and its outer foot runs about one h ahead of R)."""
+    import json
+
+    b = next(b for b in case["particles"] if b["type"] == "sedov")
+    dim, gamma = case["dim"], case["physics"]["gas"]["gamma"]
+    s = _at_time(case, run_dir)
+    xi = SEDOV_XI[(dim, 1.4 if abs(gamma - 1.4) < 1e-6 else 5.0 / 3.0)]
+    R = xi * (b["energy"] * s.time**2 / b["rho0"]) ** (1.0 / (dim + 2))
+    dx = case["length"] / case["resolution"]
+    edges = np.arange(0.0, 1.5 * R, 0.5 * dx)
+    prof = radial_profile(s.fields["position"], _centre(case, b), s.fields["density"], edges)
+    r_shock, peak = peak_radius(0.5 * (edges[1:] + edges[:-1]), prof)
+    out = {"error_radius": abs(r_shock / R - 1.0), "shock_radius": r_shock, "exact_radius": R,
+           "peak_density_ratio": peak / b["rho0"], "time": s.time}
+    summary = Path(run_dir) / "summary.json"
+    if summary.exists():
+        sm = json.loads(summary.read_text())
+        e0, e1 = sm["budget_start"]["total"], sm["budget_end"]["total"]
+        out["error_energy"] = abs(e1 - e0) / abs(e0)
+    return out
+
+
+def noh(case, run_dir) -> dict:
+    """Post-shock density plateau against rho0 ((gamma+1)/(gamma-1))^d and the shock radius
+    against (gamma - 1) v0 t / 2."""
+    b = next(b for b in case["particles"] if b["type"] == "noh")
+    dim, gamma = case["dim"], case["physics"]["gas"]["gamma"]
+    s = _at_time(case, run_dir)
+    plateau = b["rho0"] * ((gamma + 1) / (gamma - 1)) ** dim
+    Rs = (gamma - 1) * b["speed"] * s.time / 2
+    r = np.linalg.norm(s.fields["position"] - _centre(case, b), axis=1)
+    band = (r > 0.25 * Rs) & (r < 0.75 * Rs)  # behind the shock, clear of the centre's wall heating
+    dens = float(s.fields["density"][band].mean())
+    dx = case["length"] / case["resolution"]
+    edges = np.arange(0.0, 2.0 * Rs, 0.5 * dx)
+    prof = radial_profile(s.fields["position"], _centre(case, b), s.fields["density"], edges)
+    pre = b["rho0"] * (1 + b["speed"] * s.time / Rs) ** (dim - 1)  # inflow just ahead of the shock
+    r_shock, _ = shock_radius(0.5 * (edges[1:] + edges[:-1]), prof, pre)
+    return {"error_plateau": abs(dens / plateau - 1.0), "plateau_density": dens,
+            "error_shock_radius": abs(r_shock / Rs - 1.0), "shock_radius": r_shock, "exact_shock_radius": Rs,
+            "time": s.time}
+
+
 METRICS = {"hydrostatic": hydrostatic, "taylor_green": taylor_green, "poiseuille": poiseuille,
-           "martin_moyce": martin_moyce}
+           "martin_moyce": martin_moyce, "riemann": riemann, "sedov": sedov, "noh": noh}
 
 
 def evaluate(case: dict, run_dir) -> dict | None:

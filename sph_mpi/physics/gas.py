@@ -1,0 +1,251 @@
+"""Compressible SPH for an ideal gas, with adaptive smoothing lengths (Springel & Hernquist 2002;
+Price 2012, J. Comput. Phys. 231).
+
+Density and smoothing length are solved together, per particle, by Newton iteration on
+
+    rho_i = sum_j m_j W(r_ij, h_i)   and   h_i = eta (m_i / rho_i)^(1/d)
+
+with the grad-h term Omega_i = 1 + h_i / (d rho_i) sum_j m_j dW_ij(h_i)/dh. Then
+
+    p = (gamma - 1) rho u,   c = sqrt(gamma p / rho)
+
+    dv_i/dt = - sum_j m_j [ p_i / (Omega_i rho_i^2) grad_i W_ij(h_i) + p_j / (Omega_j rho_j^2) grad_i W_ij(h_j) ]
+              - sum_j m_j Pi_ij grad_i Wbar_ij
+    du_i/dt =   p_i / (Omega_i rho_i^2) sum_j m_j v_ij . grad_i W_ij(h_i)
+              + 1/2 sum_j m_j Pi_ij v_ij . grad_i Wbar_ij
+              + sum_j m_j alpha_u v_u (u_i - u_j) / rhobar_ij  e_ij . grad_i Wbar_ij
+
+Artificial viscosity (Monaghan 1997, in Springel 2005's form) for approaching pairs, w_ij =
+v_ij . e_ij < 0: Pi_ij = -(alpha_ij / 2) (c_i + c_j - 3 w_ij) w_ij / rhobar_ij, with alpha_ij =
+alpha (f_i + f_j) / 2 and the Balsara (1995) switch f_i = |div v| / (|div v| + |curl v| + 1e-4 c/h),
+which keeps viscosity out of shear flows. Artificial conductivity (Price 2008) with signal speed
+v_u = sqrt(|p_i - p_j| / rhobar_ij) smooths u across contact discontinuities. Wbar is the mean of
+the kernels at h_i and h_j. Every pair term is antisymmetric, so momentum and total energy are
+conserved by the pair sums.
+
+The time step is C h_i / v_sig,i with v_sig,i = max_j (c_i + c_j - 3 min(w_ij, 0)): the largest
+signal speed among a particle's neighbours (the limiter of Saitoh & Makino 2009). With one global
+time step it bounds every particle, so a cold particle next to a blast is stepped at the blast's
+pace.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from ..fields import FLUID
+from ..kernels import shape, shape_slope
+
+
+@njit(cache=True, parallel=True)
+def density_and_h(x, v, m, h, kind, start, nbr, code, dim, sigma, n, eta, h_limit, tol, max_iter,
+                  rho, omega, divv, curlv, flag):
+    """Solve h_i and rho_i together; also Omega_i, div v_i and |curl v|_i at the solution.
+
+    flag[i] = 1 if h_i had to stop at h_limit[i] (the neighbour list's reach), 2 if Newton did
+    not converge in max_iter steps, else 0.
+    """
+    for i in prange(n):
+        flag[i] = 0
+        if kind[i] != FLUID:
+            continue
+        hi = h[i]
+        mi = m[i]
+        it = 0
+        rs = 0.0
+        drdh = 0.0
+        while True:
+            fac = sigma / hi**dim
+            inv_h = 1.0 / hi
+            rs = 0.0
+            drdh = 0.0
+            for k in range(start[i], start[i + 1]):
+                j = nbr[k]
+                r2 = 0.0
+                for d in range(dim):
+                    dd = x[i, d] - x[j, d]
+                    r2 += dd * dd
+                q = np.sqrt(r2) * inv_h
+                f = shape(code, dim, q)
+                rs += m[j] * f
+                drdh -= m[j] * (dim * f + q * shape_slope(code, dim, q))
+            rs *= fac
+            drdh *= fac * inv_h
+            target = mi * (eta * inv_h) ** dim
+            F = rs - target
+            dF = drdh + dim * target * inv_h
+            hn = hi - F / dF if dF != 0.0 else 1.2 * hi
+            if hn < 0.7 * hi:   # damp the step: Newton overshoots where the neighbour count jumps
+                hn = 0.7 * hi
+            elif hn > 1.3 * hi:
+                hn = 1.3 * hi
+            if hn > h_limit[i]:
+                hn = h_limit[i]
+                if hi == h_limit[i]:
+                    flag[i] = 1
+                    break
+            it += 1
+            done = abs(hn - hi) < tol * hi
+            hi = hn
+            if done:
+                break
+            if it >= max_iter:
+                flag[i] = 2
+                break
+        # rho, Omega, div v and curl v at the final h
+        fac = sigma / hi**dim
+        fac_g = sigma / hi ** (dim + 1)
+        inv_h = 1.0 / hi
+        rs = 0.0
+        drdh = 0.0
+        dv = 0.0
+        c0 = 0.0
+        c1 = 0.0
+        c2 = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = nbr[k]
+            r2 = 0.0
+            vr = 0.0
+            for d in range(dim):
+                dd = x[i, d] - x[j, d]
+                r2 += dd * dd
+                vr += (v[i, d] - v[j, d]) * dd
+            r = np.sqrt(r2)
+            q = r * inv_h
+            f = shape(code, dim, q)
+            fp = shape_slope(code, dim, q)
+            rs += m[j] * f
+            drdh -= m[j] * (dim * f + q * fp)
+            if r > 0.0:
+                g = fac_g * fp / r  # grad_i W_ij = g r_ij
+                dv -= m[j] * vr * g
+                if dim == 2:
+                    c2 += m[j] * g * ((v[i, 0] - v[j, 0]) * (x[i, 1] - x[j, 1])
+                                      - (v[i, 1] - v[j, 1]) * (x[i, 0] - x[j, 0]))
+                elif dim == 3:
+                    w0 = v[i, 0] - v[j, 0]
+                    w1 = v[i, 1] - v[j, 1]
+                    w2 = v[i, 2] - v[j, 2]
+                    r0 = x[i, 0] - x[j, 0]
+                    r1 = x[i, 1] - x[j, 1]
+                    rr2 = x[i, 2] - x[j, 2]
+                    c0 += m[j] * g * (w1 * rr2 - w2 * r1)
+                    c1 += m[j] * g * (w2 * r0 - w0 * rr2)
+                    c2 += m[j] * g * (w0 * r1 - w1 * r0)
+        rs *= fac
+        h[i] = hi
+        rho[i] = rs
+        om = 1.0 + hi / (dim * rs) * drdh * fac * inv_h
+        omega[i] = om
+        divv[i] = dv / (om * rs)
+        curlv[i] = np.sqrt(c0 * c0 + c1 * c1 + c2 * c2) / (om * rs)
+
+
+@njit(cache=True, parallel=True)
+def ideal_gas(rho, u, kind, n, gamma, p, cs):
+    """p = (gamma - 1) rho u, c = sqrt(gamma p / rho) on rows [0, n)."""
+    for i in prange(n):
+        if kind[i] != FLUID:
+            continue
+        p[i] = (gamma - 1.0) * rho[i] * u[i]
+        cs[i] = np.sqrt(gamma * p[i] / rho[i]) if p[i] > 0.0 else 0.0
+
+
+@njit(cache=True, parallel=True)
+def balsara(divv, curlv, cs, h, kind, n, alpha, switch, out):
+    """alpha_i = alpha f_i, f_i = |div v| / (|div v| + |curl v| + 1e-4 c / h) (or alpha: no switch)."""
+    for i in prange(n):
+        if kind[i] != FLUID:
+            continue
+        if switch:
+            a = abs(divv[i])
+            out[i] = alpha * a / (a + curlv[i] + 1e-4 * cs[i] / h[i] + 1e-300)
+        else:
+            out[i] = alpha
+
+
+@njit(cache=True, parallel=True)
+def gas_forces(x, v, m, rho, p, cs, h, omega, u, alpha, kind, start, nbr, code, dim, sigma, n,
+               alpha_u, a, du, vsig):
+    for i in prange(n):
+        if kind[i] != FLUID:
+            continue
+        hi = h[i]
+        fac_i = sigma / hi ** (dim + 1)
+        inv_hi = 1.0 / hi
+        pr_i = p[i] / (omega[i] * rho[i] * rho[i])
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        dui = 0.0
+        vs_max = cs[i]
+        for k in range(start[i], start[i + 1]):
+            j = nbr[k]
+            r2 = 0.0
+            for d in range(dim):
+                dd = x[i, d] - x[j, d]
+                r2 += dd * dd
+            if r2 == 0.0:
+                continue
+            r = np.sqrt(r2)
+            hj = h[j]
+            # e_ij . grad_i W at each smoothing length (zero beyond each support)
+            gi = fac_i * shape_slope(code, dim, r * inv_hi)
+            gj = sigma / hj ** (dim + 1) * shape_slope(code, dim, r / hj)
+            if gi == 0.0 and gj == 0.0:
+                continue  # beyond both supports: the list reaches further than the kernels do
+            gbar = 0.5 * (gi + gj)
+            w = 0.0  # v_ij . e_ij
+            for d in range(dim):
+                w += (v[i, d] - v[j, d]) * (x[i, d] - x[j, d])
+            w /= r
+            pr_j = p[j] / (omega[j] * rho[j] * rho[j])
+            coef = -m[j] * (pr_i * gi + pr_j * gj)   # times e_ij: the pressure force
+            dui += pr_i * m[j] * w * gi
+            sig = cs[i] + cs[j] - 3.0 * (w if w < 0.0 else 0.0)
+            if sig > vs_max:
+                vs_max = sig
+            rhobar = 0.5 * (rho[i] + rho[j])
+            if w < 0.0:
+                pi_ij = -0.25 * (alpha[i] + alpha[j]) * sig * w / rhobar
+                coef -= m[j] * pi_ij * gbar
+                dui += 0.5 * m[j] * pi_ij * w * gbar
+            if alpha_u > 0.0:
+                vu = np.sqrt(abs(p[i] - p[j]) / rhobar)
+                dui += m[j] * alpha_u * vu * (u[i] - u[j]) / rhobar * gbar
+            e = coef / r
+            a0 += e * (x[i, 0] - x[j, 0])
+            if dim > 1:
+                a1 += e * (x[i, 1] - x[j, 1])
+            if dim > 2:
+                a2 += e * (x[i, 2] - x[j, 2])
+        a[i, 0] = a0
+        if dim > 1:
+            a[i, 1] = a1
+        if dim > 2:
+            a[i, 2] = a2
+        du[i] = dui
+        vsig[i] = vs_max
+
+
+@njit(cache=True)
+def courant_dt(h, vsig, a, kind, n, cfl):
+    """min_i of C h_i / v_sig,i and 0.25 sqrt(h_i / |a_i|) over fluid rows."""
+    dim = a.shape[1]
+    best = np.inf
+    for i in range(n):
+        if kind[i] != FLUID:
+            continue
+        if vsig[i] > 0.0:
+            t = cfl * h[i] / vsig[i]
+            if t < best:
+                best = t
+        a2 = 0.0
+        for d in range(dim):
+            a2 += a[i, d] * a[i, d]
+        if a2 > 0.0:
+            t = 0.25 * np.sqrt(h[i] / np.sqrt(a2))
+            if t < best:
+                best = t
+    return best
