@@ -22,7 +22,7 @@ physics:
   gas: {gamma: 1.6666666666666667, eta: 1.2, alpha: 1.0, switch: balsara, conductivity: 1.0}
 time:
   end: 0.05           # R = 0.348
-  cfl: 0.3
+  cfl: 0.25           # energy drift 1.2e-3 at 0.3, within 1e-3 at 0.25
 output:
   every: 0.005
 reference:

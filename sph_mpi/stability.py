@@ -47,6 +47,10 @@ SUITE = [
      "the same tension with shifting (anti-clumping term)", None, "completes, no clumps"),
     ("fixed_dt_50x", "dam_break_2d", ["resolution=20", "time.dt=0.02"],
      "a fixed dt 50x the stable limit", None, "caught"),
+    ("sedov_contrast_1e10", "sedov_2d", ["resolution=50", "particles.0.p_ambient=1e-11"],
+     "a blast into gas 1e10+ times colder (specific energy)", None, "completes"),
+    ("noh_implosion", "noh_2d", ["resolution=60"],
+     "a supersonic implosion (Mach ~1e3), wall heating at the centre", None, "completes"),
 ]
 
 
@@ -58,6 +62,15 @@ def _drift(s):
     scale = max(b0["momentum_magnitude_sum"], b1["momentum_magnitude_sum"])
     p = float(np.linalg.norm(np.subtract(b1["momentum"], b0["momentum"])) / scale) if scale else 0.0
     return e, p
+
+
+def _contrast(run_dir):
+    """Largest over smallest specific internal energy in the first snapshot."""
+    from .io import read_snapshot
+
+    u = read_snapshot(sorted(glob.glob(os.path.join(run_dir, "snapshot_*.h5")))[0],
+                      fields=["internal_energy"]).fields["internal_energy"]
+    return float(u.max() / u.min())
 
 
 def _spacing(run_dir, case):
@@ -108,6 +121,15 @@ def stability(output, only=None, log=print):
         notes = ""
         if name.startswith("tension") or name.startswith("taylor_green"):
             notes = _spacing(out, load_case(str(out / "case.yaml")))
+        if rc == 0 and (out / "case.yaml").exists():
+            case = load_case(str(out / "case.yaml"))
+            if case.get("reference") and case["reference"]["type"] in ("sedov", "noh", "riemann"):
+                from .reference import evaluate
+
+                errs = evaluate(case, out)
+                notes = "; ".join(f"{k} {v:.3g}" for k, v in errs.items() if k.startswith("error_"))
+            if name.startswith("sedov"):
+                notes += f"; energy contrast {_contrast(out):.2g}"
         if s.get("dt_limited_by"):
             lim = max(s["dt_limited_by"], key=s["dt_limited_by"].get)
             notes = (notes + "; " if notes else "") + f"dt set by the {lim} limit"

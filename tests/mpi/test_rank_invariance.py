@@ -17,6 +17,10 @@ CASES = {
     "periodic": ["taylor_green_2d", "--set", "resolution=24"],
     # periodic channel between walls, no-slip viscous walls
     "channel": ["poiseuille_2d"],
+    # gas, 1D: adaptive h, energy equation, the decomposition cuts a line
+    "sod": ["sod_1d", "--set", "resolution=400"],
+    # gas, 2D: a blast, h varying tenfold, the reach widened during the run
+    "sedov": ["sedov_2d", "--set", "resolution=40"],
 }
 
 
