@@ -25,7 +25,7 @@ from sph_mpi.case import load_case
 from sph_mpi.driver import Simulation
 
 
-def measure(case_name, resolution, steps, repeats, sets, warmup=50, threads=1, comm=MPI.COMM_WORLD):
+def measure(case_name, resolution, steps, repeats, sets, warmup=300, threads=1, comm=MPI.COMM_WORLD):
     numba.set_num_threads(threads)
     case = load_case(case_name, [f"resolution={resolution}", "output.every=null", *sets])
     sim = Simulation(case, comm, None)

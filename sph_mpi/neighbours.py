@@ -19,6 +19,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from .specialise import by_dimension
+
 
 class CellGrid:
     """Rows binned into global cells: ``rows[cell_start[c]:cell_start[c + 1]]`` lie in local cell c.
@@ -127,9 +129,8 @@ def stencil_offsets(shape):
     return out
 
 
-@njit(cache=True)
-def _neighbours_fixed(x, xs, n_query, cell_of, cell_start, rows, stencil, radius, cap):
-    dim = x.shape[1]
+@njit(inline="always")
+def _neighbours_fixed_body(x, xs, dim, n_query, cell_of, cell_start, rows, stencil, radius, cap):
     r2max = radius * radius
     start = np.empty(n_query + 1, np.int64)
     nbr = np.empty(cap, np.int32)
@@ -142,7 +143,10 @@ def _neighbours_fixed(x, xs, n_query, cell_of, cell_start, rows, stencil, radius
         xi2 = x[i, 2] if dim > 2 else 0.0
         for s in range(stencil.shape[0]):
             c = ci + stencil[s]
-            for jj in range(cell_start[c], cell_start[c + 3]):
+            a, b = cell_start[c], cell_start[c + 3]
+            if k + (b - a) > cap:
+                return start, nbr, -1  # too small: the caller retries with more room
+            for jj in range(a, b):
                 d0 = xi0 - xs[jj, 0]
                 r2 = d0 * d0
                 if dim > 1:
@@ -151,19 +155,17 @@ def _neighbours_fixed(x, xs, n_query, cell_of, cell_start, rows, stencil, radius
                 if dim > 2:
                     d2 = xi2 - xs[jj, 2]
                     r2 += d2 * d2
-                if r2 < r2max:
-                    if k == cap:
-                        return start, nbr, -1  # too small: the caller retries with more room
-                    nbr[k] = rows[jj]
-                    k += 1
+                # Branch-free: always store, advance only when within reach. In a disordered
+                # flow the accept/reject pattern is random, and a branch here mispredicts often.
+                nbr[k] = rows[jj]
+                k += r2 < r2max
         start[i + 1] = k
     return start, nbr, k
 
 
-@njit(cache=True)
-def _neighbours_variable(x, xs, h, kappa, n_query, cell_of, cell_start, rows, stencil, cap):
+@njit(inline="always")
+def _neighbours_variable_body(x, xs, dim, h, kappa, n_query, cell_of, cell_start, rows, stencil, cap):
     """As _neighbours_fixed, with the symmetric radius kappa max(h_i, h_j) of each pair."""
-    dim = x.shape[1]
     start = np.empty(n_query + 1, np.int64)
     nbr = np.empty(cap, np.int32)
     k = 0
@@ -173,7 +175,10 @@ def _neighbours_variable(x, xs, h, kappa, n_query, cell_of, cell_start, rows, st
         hi = h[i]
         for s in range(stencil.shape[0]):
             c = ci + stencil[s]
-            for jj in range(cell_start[c], cell_start[c + 3]):
+            a, b = cell_start[c], cell_start[c + 3]
+            if k + (b - a) > cap:
+                return start, nbr, -1
+            for jj in range(a, b):
                 j = rows[jj]
                 r2 = 0.0
                 for d in range(dim):
@@ -181,13 +186,28 @@ def _neighbours_variable(x, xs, h, kappa, n_query, cell_of, cell_start, rows, st
                     r2 += dx * dx
                 hij = hi if hi > h[j] else h[j]
                 rad = kappa * hij
-                if r2 < rad * rad:
-                    if k == cap:
-                        return start, nbr, -1
-                    nbr[k] = j
-                    k += 1
+                nbr[k] = j  # branch-free, as in the fixed-radius search
+                k += r2 < rad * rad
         start[i + 1] = k
     return start, nbr, k
+
+
+def _fixed_variant(dim):
+    @njit(cache=True)
+    def neighbours_d(x, xs, n_query, cell_of, cell_start, rows, stencil, radius, cap):
+        return _neighbours_fixed_body(x, xs, dim, n_query, cell_of, cell_start, rows, stencil, radius, cap)
+    return neighbours_d
+
+
+def _variable_variant(dim):
+    @njit(cache=True)
+    def neighbours_d(x, xs, h, kappa, n_query, cell_of, cell_start, rows, stencil, cap):
+        return _neighbours_variable_body(x, xs, dim, h, kappa, n_query, cell_of, cell_start, rows, stencil, cap)
+    return neighbours_d
+
+
+_neighbours_fixed = by_dimension(_neighbours_fixed_body, _fixed_variant, 2)
+_neighbours_variable = by_dimension(_neighbours_variable_body, _variable_variant, 2)
 
 
 class NeighbourList:
@@ -206,11 +226,11 @@ class NeighbourList:
         cap = max(self._cap, 32 * max(n_query, 1))
         while True:
             if h is None:
-                start, nbr, k = _neighbours_fixed(x, grid.x_sorted, n_query, grid.cell_of, grid.cell_start,
-                                                  grid.rows, grid.stencil, float(radius), cap)
+                start, nbr, k = _neighbours_fixed(x, grid.x_sorted, x.shape[1], n_query, grid.cell_of,
+                                                  grid.cell_start, grid.rows, grid.stencil, float(radius), cap)
             else:
-                start, nbr, k = _neighbours_variable(x, grid.x_sorted, h, float(kappa), n_query, grid.cell_of,
-                                                     grid.cell_start, grid.rows, grid.stencil, cap)
+                start, nbr, k = _neighbours_variable(x, grid.x_sorted, x.shape[1], h, float(kappa), n_query,
+                                                     grid.cell_of, grid.cell_start, grid.rows, grid.stencil, cap)
             if k >= 0:
                 break
             cap *= 2

@@ -36,11 +36,12 @@ from numba import njit, prange
 
 from ..fields import FLUID
 from ..kernels import shape, shape_slope
+from ..specialise import by_dimension
 
 
-@njit(cache=True, parallel=True)
-def density_and_h(x, v, m, h, kind, start, nbr, code, dim, sigma, n, eta, h_limit, tol, max_iter,
-                  rho, omega, divv, curlv, flag):
+@njit(inline="always")
+def _density_and_h(x, v, m, h, kind, start, nbr, code, dim, sigma, n, eta, h_limit, tol, max_iter,
+                   rho, omega, divv, curlv, flag):
     """Solve h_i and rho_i together; also Omega_i, div v_i and |curl v|_i at the solution.
 
     flag[i] = 1 if h_i had to stop at h_limit[i] (the neighbour list's reach), 2 if Newton did
@@ -165,9 +166,9 @@ def balsara(divv, curlv, cs, h, kind, n, alpha, switch, out):
             out[i] = alpha
 
 
-@njit(cache=True, parallel=True)
-def gas_forces(x, v, m, rho, p, cs, h, omega, u, alpha, kind, start, nbr, code, dim, sigma, n,
-               alpha_u, a, du, vsig):
+@njit(inline="always")
+def _gas_forces(x, v, m, rho, p, cs, h, omega, u, alpha, kind, start, nbr, code, dim, sigma, n,
+                alpha_u, a, du, vsig):
     for i in prange(n):
         if kind[i] != FLUID:
             continue
@@ -249,3 +250,25 @@ def courant_dt(h, vsig, a, kind, n, cfl):
             if t < best:
                 best = t
     return best
+
+
+def _density_and_h_variant(dim):
+    @njit(cache=True, parallel=True)
+    def density_and_h_d(x, v, m, h, kind, start, nbr, code, sigma, n, eta, h_limit, tol, max_iter, rho, omega,
+                        divv, curlv, flag):
+        _density_and_h(x, v, m, h, kind, start, nbr, code, dim, sigma, n, eta, h_limit, tol, max_iter, rho, omega,
+                       divv, curlv, flag)
+    return density_and_h_d
+
+
+def _gas_forces_variant(dim):
+    @njit(cache=True, parallel=True)
+    def gas_forces_d(x, v, m, rho, p, cs, h, omega, u, alpha, kind, start, nbr, code, sigma, n, alpha_u, a, du,
+                     vsig):
+        _gas_forces(x, v, m, rho, p, cs, h, omega, u, alpha, kind, start, nbr, code, dim, sigma, n, alpha_u, a,
+                    du, vsig)
+    return gas_forces_d
+
+
+density_and_h = by_dimension(_density_and_h, _density_and_h_variant, 8)
+gas_forces = by_dimension(_gas_forces, _gas_forces_variant, 14)

@@ -23,6 +23,7 @@ from numba import njit, prange
 
 from ..fields import FLUID
 from ..kernels import shape, shape_slope
+from ..specialise import by_dimension
 
 
 @njit(cache=True, parallel=True)
@@ -51,9 +52,9 @@ def volume_squared(m, rho, n, out):
         out[i] = v * v
 
 
-@njit(cache=True, parallel=True)
-def momentum_tvf(x, v, vt, vw, m, rho, v2, p, kind, start, nbr, code, dim, sigma, h, n,
-                 nu, p_background, wall_viscous, subtract_average, gravity, a, at):
+@njit(inline="always")
+def _momentum_tvf(x, v, vt, vw, m, rho, v2, p, kind, start, nbr, code, dim, sigma, h, n,
+                  nu, p_background, wall_viscous, subtract_average, gravity, a, at):
     """dv/dt (into a) and the background-pressure acceleration (into at) of fluid rows.
 
     ``v2`` holds V_j^2 per row (:func:`volume_squared`). With ``subtract_average``, p~_ij uses
@@ -158,3 +159,15 @@ def transport_velocity(vt, v, at, kind, n, dt):
     for i in prange(n):
         for d in range(dim):
             vt[i, d] = v[i, d] + (at[i, d] * dt if kind[i] == FLUID else 0.0)
+
+
+def _momentum_tvf_variant(dim):
+    @njit(cache=True, parallel=True)
+    def momentum_tvf_d(x, v, vt, vw, m, rho, v2, p, kind, start, nbr, code, sigma, h, n, nu, p_background,
+                       wall_viscous, subtract_average, gravity, a, at):
+        _momentum_tvf(x, v, vt, vw, m, rho, v2, p, kind, start, nbr, code, dim, sigma, h, n, nu, p_background,
+                      wall_viscous, subtract_average, gravity, a, at)
+    return momentum_tvf_d
+
+
+momentum_tvf = by_dimension(_momentum_tvf, _momentum_tvf_variant, 12)

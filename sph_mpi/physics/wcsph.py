@@ -14,6 +14,7 @@ from numba import njit, prange
 
 from ..fields import FLUID, WALL
 from ..kernels import shape, shape_slope
+from ..specialise import by_dimension
 
 EOS_LINEAR, EOS_TAIT = 0, 1
 
@@ -36,9 +37,9 @@ def density_summation(x, m, kind, start, nbr, code, dim, sigma, h, n, rho):
         rho[i] = fac * s
 
 
-@njit(cache=True, parallel=True)
-def continuity(x, v, m, rho, kind, start, nbr, code, dim, sigma, h, n,
-               delta, c0, rho0, gravity, drho, with_number_density, rhon):
+@njit(inline="always")
+def _continuity(x, v, m, rho, kind, start, nbr, code, dim, sigma, h, n,
+                delta, c0, rho0, gravity, drho, with_number_density, rhon):
     """d rho_i / dt = sum_j m_j (v_i - v_j) . grad_i W_ij  [+ delta-SPH diffusion]  (fluid rows).
 
     With delta > 0, the density diffusion of Molteni & Colagrossi (2009) with the hydrostatic
@@ -187,9 +188,9 @@ def pressure_over_density2(rho, p, n, out_prho2, out_irho):
         out_prho2[i] = p[i] * out_irho[i] * out_irho[i]
 
 
-@njit(cache=True, parallel=True)
-def momentum(x, v, vw, m, rho, prho2, irho, kind, start, nbr, code, dim, sigma, h, n,
-             alpha, beta, c0, nu, wall_viscous, gravity, a):
+@njit(inline="always")
+def _momentum(x, v, vw, m, rho, prho2, irho, kind, start, nbr, code, dim, sigma, h, n,
+              alpha, beta, c0, nu, wall_viscous, gravity, a):
     """dv_i/dt for fluid rows (the course notes' symmetric pressure force, plus viscosity):
 
         - sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2 + Pi_ij) grad_i W_ij              pressure
@@ -252,9 +253,12 @@ def momentum(x, v, vw, m, rho, prho2, irho, kind, start, nbr, code, dim, sigma, 
                 if dim > 2:
                     w2 = vi2 - vv[j, 2]
                     vr += w2 * d2
-                if alpha > 0.0 and vr < 0.0:
+                if alpha > 0.0:
+                    # computed for every pair and kept only for approaching ones: a select, not a
+                    # branch (whether a pair approaches is random in a disordered flow)
                     mu = h * vr / (r2 + eta2)
-                    pij += (-alpha * c0 * mu + beta * mu * mu) / (0.5 * (rho[i] + rho[j]))
+                    av = (-alpha * c0 * mu + beta * mu * mu) / (0.5 * (rho[i] + rho[j]))
+                    pij += av if vr < 0.0 else 0.0
                 if nu > 0.0:
                     visc = m[j] * nu * (irho[i] + irho[j]) * gw * r2 / (r2 + eta2)
             s = -m[j] * pij * gw
@@ -266,3 +270,25 @@ def momentum(x, v, vw, m, rho, prho2, irho, kind, start, nbr, code, dim, sigma, 
             a[i, 1] = a1 + gravity[1]
         if dim > 2:
             a[i, 2] = a2 + gravity[2]
+
+
+def _momentum_variant(dim):
+    @njit(cache=True, parallel=True)
+    def momentum_d(x, v, vw, m, rho, prho2, irho, kind, start, nbr, code, sigma, h, n, alpha, beta, c0, nu,
+                   wall_viscous, gravity, a):
+        _momentum(x, v, vw, m, rho, prho2, irho, kind, start, nbr, code, dim, sigma, h, n, alpha, beta, c0, nu,
+                  wall_viscous, gravity, a)
+    return momentum_d
+
+
+def _continuity_variant(dim):
+    @njit(cache=True, parallel=True)
+    def continuity_d(x, v, m, rho, kind, start, nbr, code, sigma, h, n, delta, c0, rho0, gravity, drho,
+                     with_number_density, rhon):
+        _continuity(x, v, m, rho, kind, start, nbr, code, dim, sigma, h, n, delta, c0, rho0, gravity, drho,
+                    with_number_density, rhon)
+    return continuity_d
+
+
+momentum = by_dimension(_momentum, _momentum_variant, 11)
+continuity = by_dimension(_continuity, _continuity_variant, 8)
