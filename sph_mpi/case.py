@@ -228,8 +228,9 @@ WATCHDOG = Section({
                      check=positive),
     "max_dt_ratio": Spec("float", 4.0, "stop when a fixed time.dt exceeds the stable limit this many times",
                          check=positive),
-    "backup_every": Spec("int", 20, "keep the state every this many steps, to checkpoint the last good one",
-                         check=at_least(1)),
+    "backup_every": Spec("int", 20, "keep a copy of the state every this many steps, to checkpoint the last "
+                         "good one (null: no copy, ~80 bytes per particle less in 2D; then only periodic "
+                         "checkpoints on disk are left)", check=at_least(1), nullable=True),
 }, "the instability watchdog (sph_mpi.watchdog)")
 
 REFERENCE = Section({

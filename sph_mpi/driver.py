@@ -316,7 +316,7 @@ class Simulation:
         if sch.dt_fixed is None and dt < wd.dt_floor * self._dt_first:
             self._unstable(f"time step {dt:.4g} s fell below {wd.dt_floor:g} of the first step's "
                            f"{self._dt_first:.4g} s at step {self.step}, t = {self.t:.6g} s")
-        if self.step % wd.backup_every == 0:
+        if wd.backup_every is not None and self.step % wd.backup_every == 0:
             self._backup = (self.t, self.step, dt, {k: v.copy() for k, v in st.conserved_owned().items()})
         return dt
 

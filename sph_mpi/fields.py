@@ -94,8 +94,10 @@ class ParticleState:
         self._arrays, self._cap = new, cap
 
     def reserve(self, rows: int) -> None:
+        # Grow by a quarter with a little slack: ghost counts change every step by a few rows,
+        # and doubling would hold twice the memory of every field.
         if rows > self._cap:
-            self._allocate(max(rows, 2 * self._cap))
+            self._allocate(max(rows + rows // 16 + 16, (5 * self._cap) // 4))
 
     @property
     def n_total(self) -> int:

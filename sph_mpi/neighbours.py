@@ -38,46 +38,42 @@ class CellGrid:
         self.x_sorted = x[self.rows]
 
 
-@njit(cache=True)
-def _global_cells(x, origin, cell_size):
-    n, dim = x.shape
-    c = np.empty((n, dim), np.int64)
-    inv = 1.0 / cell_size
-    for i in range(n):
-        for d in range(dim):
-            c[i, d] = np.int64(np.floor((x[i, d] - origin[d]) * inv))
-    return c
+@njit(cache=True, inline="always")
+def _global_cell(x, i, d, origin, inv):
+    return np.int64(np.floor((x[i, d] - origin[d]) * inv))
 
 
 @njit(cache=True)
 def bin_rows(x, ids, origin, cell_size):
     """Counting sort of all rows into local cells, then each cell sorted by global id.
 
-    Returns (cell_of (n,), cell_start (ncells + 1,), rows (n,), shape (dim,)).
+    Returns (cell_of (n,), cell_start (ncells + 1,), rows (n,), shape (dim,)). The global cell
+    of a row is computed twice rather than stored (an (n, d) array the size of the positions).
     """
     n, dim = x.shape
-    gc = _global_cells(x, origin, cell_size)
+    inv = 1.0 / cell_size
     lo = np.zeros(dim, np.int64)
     hi = np.zeros(dim, np.int64)
     for d in range(dim):
-        lo[d] = gc[0, d] if n > 0 else 0
+        lo[d] = _global_cell(x, 0, d, origin, inv) if n > 0 else 0
         hi[d] = lo[d]
     for i in range(n):
         for d in range(dim):
-            if gc[i, d] < lo[d]:
-                lo[d] = gc[i, d]
-            if gc[i, d] > hi[d]:
-                hi[d] = gc[i, d]
+            c = _global_cell(x, i, d, origin, inv)
+            if c < lo[d]:
+                lo[d] = c
+            if c > hi[d]:
+                hi[d] = c
     shape = np.empty(dim, np.int64)
     ncells = 1
     for d in range(dim):
         shape[d] = hi[d] - lo[d] + 3  # one empty layer each side: the stencil never leaves the grid
         ncells *= shape[d]
-    cell_of = np.empty(n, np.int64)
+    cell_of = np.empty(n, np.int32)  # int32: a rank holds fewer than 2^31 cells and rows
     for i in range(n):
         c = 0
         for d in range(dim):
-            c = c * shape[d] + (gc[i, d] - lo[d] + 1)
+            c = c * shape[d] + (_global_cell(x, i, d, origin, inv) - lo[d] + 1)
         cell_of[i] = c
     start = np.zeros(ncells + 1, np.int64)
     for i in range(n):
@@ -85,7 +81,7 @@ def bin_rows(x, ids, origin, cell_size):
     for c in range(ncells):
         start[c + 1] += start[c]
     fill = start[:-1].copy()
-    rows = np.empty(n, np.int64)
+    rows = np.empty(n, np.int32)
     for i in range(n):
         c = cell_of[i]
         rows[fill[c]] = i
@@ -130,10 +126,10 @@ def stencil_offsets(shape):
 
 
 @njit(inline="always")
-def _neighbours_fixed_body(x, xs, dim, n_query, cell_of, cell_start, rows, stencil, radius, cap):
+def _neighbours_fixed_body(x, xs, dim, n_query, cell_of, cell_start, rows, stencil, radius, start, nbr):
+    """Fill start[0:n_query+1] and nbr; returns the number of pairs, or -1 if nbr is too short."""
     r2max = radius * radius
-    start = np.empty(n_query + 1, np.int64)
-    nbr = np.empty(cap, np.int32)
+    cap = nbr.shape[0]
     k = 0
     start[0] = 0
     for i in range(n_query):
@@ -145,7 +141,7 @@ def _neighbours_fixed_body(x, xs, dim, n_query, cell_of, cell_start, rows, stenc
             c = ci + stencil[s]
             a, b = cell_start[c], cell_start[c + 3]
             if k + (b - a) > cap:
-                return start, nbr, -1  # too small: the caller retries with more room
+                return -1  # too small: the caller retries with more room
             for jj in range(a, b):
                 d0 = xi0 - xs[jj, 0]
                 r2 = d0 * d0
@@ -160,14 +156,13 @@ def _neighbours_fixed_body(x, xs, dim, n_query, cell_of, cell_start, rows, stenc
                 nbr[k] = rows[jj]
                 k += r2 < r2max
         start[i + 1] = k
-    return start, nbr, k
+    return k
 
 
 @njit(inline="always")
-def _neighbours_variable_body(x, xs, dim, h, kappa, n_query, cell_of, cell_start, rows, stencil, cap):
+def _neighbours_variable_body(x, xs, dim, h, kappa, n_query, cell_of, cell_start, rows, stencil, start, nbr):
     """As _neighbours_fixed, with the symmetric radius kappa max(h_i, h_j) of each pair."""
-    start = np.empty(n_query + 1, np.int64)
-    nbr = np.empty(cap, np.int32)
+    cap = nbr.shape[0]
     k = 0
     start[0] = 0
     for i in range(n_query):
@@ -177,7 +172,7 @@ def _neighbours_variable_body(x, xs, dim, h, kappa, n_query, cell_of, cell_start
             c = ci + stencil[s]
             a, b = cell_start[c], cell_start[c + 3]
             if k + (b - a) > cap:
-                return start, nbr, -1
+                return -1
             for jj in range(a, b):
                 j = rows[jj]
                 r2 = 0.0
@@ -189,20 +184,21 @@ def _neighbours_variable_body(x, xs, dim, h, kappa, n_query, cell_of, cell_start
                 nbr[k] = j  # branch-free, as in the fixed-radius search
                 k += r2 < rad * rad
         start[i + 1] = k
-    return start, nbr, k
+    return k
 
 
 def _fixed_variant(dim):
     @njit(cache=True)
-    def neighbours_d(x, xs, n_query, cell_of, cell_start, rows, stencil, radius, cap):
-        return _neighbours_fixed_body(x, xs, dim, n_query, cell_of, cell_start, rows, stencil, radius, cap)
+    def neighbours_d(x, xs, n_query, cell_of, cell_start, rows, stencil, radius, start, nbr):
+        return _neighbours_fixed_body(x, xs, dim, n_query, cell_of, cell_start, rows, stencil, radius, start, nbr)
     return neighbours_d
 
 
 def _variable_variant(dim):
     @njit(cache=True)
-    def neighbours_d(x, xs, h, kappa, n_query, cell_of, cell_start, rows, stencil, cap):
-        return _neighbours_variable_body(x, xs, dim, h, kappa, n_query, cell_of, cell_start, rows, stencil, cap)
+    def neighbours_d(x, xs, h, kappa, n_query, cell_of, cell_start, rows, stencil, start, nbr):
+        return _neighbours_variable_body(x, xs, dim, h, kappa, n_query, cell_of, cell_start, rows, stencil, start,
+                                         nbr)
     return neighbours_d
 
 
@@ -214,28 +210,37 @@ class NeighbourList:
     """CSR neighbours of the first ``n_query`` rows, in canonical order.
 
     ``radius`` is a fixed interaction radius, or ``h`` (per row) with ``kappa`` gives the pair
-    radius kappa max(h_i, h_j). The buffer grows as needed and is kept for the next build.
+    radius kappa max(h_i, h_j). One search buffer is kept from build to build (it is the largest
+    array a run holds): sized to the last build's pairs plus a margin, grown when too short.
     """
 
     def __init__(self):
-        self._cap = 0
-        self.start = np.zeros(1, np.int64)
-        self.nbr = np.zeros(0, np.int32)
+        self._start = np.zeros(1, np.int64)
+        self._buf = np.zeros(0, np.int32)
+        self.start = self._start[:1]
+        self.nbr = self._buf[:0]
 
     def build(self, grid: CellGrid, x, n_query: int, radius: float | None = None, h=None, kappa=None):
-        cap = max(self._cap, 32 * max(n_query, 1))
+        if self._start.shape[0] < n_query + 1:
+            self._start = np.empty(n_query + 1 + n_query // 8, np.int64)
+        start = self._start[: n_query + 1]
+        if self._buf.shape[0] == 0:
+            self._buf = np.empty(32 * max(n_query, 1), np.int32)
+        elif self._buf.shape[0] > 1.3 * self.pairs + 8192:  # shrink to the pairs plus a margin
+            self._buf = np.empty(int(1.05 * self.pairs) + 4096, np.int32)
         while True:
             if h is None:
-                start, nbr, k = _neighbours_fixed(x, grid.x_sorted, x.shape[1], n_query, grid.cell_of,
-                                                  grid.cell_start, grid.rows, grid.stencil, float(radius), cap)
+                k = _neighbours_fixed(x, grid.x_sorted, x.shape[1], n_query, grid.cell_of, grid.cell_start,
+                                      grid.rows, grid.stencil, float(radius), start, self._buf)
             else:
-                start, nbr, k = _neighbours_variable(x, grid.x_sorted, x.shape[1], h, float(kappa), n_query,
-                                                     grid.cell_of, grid.cell_start, grid.rows, grid.stencil, cap)
+                k = _neighbours_variable(x, grid.x_sorted, x.shape[1], h, float(kappa), n_query, grid.cell_of,
+                                         grid.cell_start, grid.rows, grid.stencil, start, self._buf)
             if k >= 0:
                 break
-            cap *= 2
-        self._cap = cap
-        self.start, self.nbr = start, nbr[:k]
+            self._buf = np.empty(int(1.2 * self._buf.shape[0]) + 4096, np.int32)
+        # (the branch-free search stores every candidate of a stencil range before deciding, so
+        # the buffer keeps room for one such range beyond the pairs)
+        self.start, self.nbr = start, self._buf[:k]
         return self
 
     @property

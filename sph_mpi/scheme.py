@@ -180,7 +180,7 @@ class Momentum(_KernelStage):
         st = s.state
         rows = st.n_total
         if self._prho2.shape[0] < rows:
-            self._prho2, self._irho = np.empty(2 * rows), np.empty(2 * rows)
+            self._prho2, self._irho = np.empty(rows + rows // 8), np.empty(rows + rows // 8)
         wcsph.pressure_over_density2(st["rho"], st["p"], rows, self._prho2, self._irho)
         vw = st["vw"] if self.walls else st["v"]  # no walls: the kernel never reads it
         wcsph.momentum(st["x"], st["v"], vw, st["m"], st["rho"], self._prho2, self._irho, st["kind"], s.nl.start,
@@ -227,7 +227,7 @@ class MomentumTVF(_KernelStage):
         st = s.state
         vw = st["vw"] if self.walls else st["v"]
         if self._v2.shape[0] < st.n_total:
-            self._v2 = np.empty(2 * st.n_total)
+            self._v2 = np.empty(st.n_total + st.n_total // 8)
         tvf.volume_squared(st["m"], st[self.volume], st.n_total, self._v2)
         tvf.momentum_tvf(st["x"], st["v"], st["vt"], vw, st["m"], st[self.volume], self._v2, st["p"], st["kind"], s.nl.start,
                          s.nl.nbr, *self.kargs, s.n, self.nu, self.pb, self.wall_viscous, self.subtract_average,

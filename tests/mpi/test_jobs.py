@@ -32,16 +32,16 @@ def test_run_sbatch_runs_a_case_on_its_tasks(tmp_path):
 
 
 def test_restart_chain_resubmits_until_the_case_completes(tmp_path):
-    """Each job is cut by the time-limit signal after 3 s; the chain carries on to the end."""
+    """Each job is cut by the time-limit signal after 4 s; the chain carries on to the end."""
     out = tmp_path / "chain"
-    r = sbatch(tmp_path, "jobs/restart_chain.sbatch", "dam_break_2d", out, "--set", "resolution=20", "--set",
-               "time.end=0.25", "-q", env={"FAKE_SLURM_SIGNAL_AFTER": "3", "FAKE_NTASKS": "2"}, timeout=600)
+    r = sbatch(tmp_path, "jobs/restart_chain.sbatch", "dam_break_2d", out, "--set", "resolution=24", "--set",
+               "time.end=1.0", "-q", env={"FAKE_SLURM_SIGNAL_AFTER": "4", "FAKE_NTASKS": "2"}, timeout=600)
     assert r.returncode == 0, r.stdout + r.stderr
     jobs = submitted(tmp_path)
     assert len(jobs) >= 2, jobs   # at least one interruption and one continuation
     assert "interrupted by SIGUSR1" in r.stdout and "continuing from" in r.stdout
     s = json.loads((out / "summary.json").read_text())
-    assert s["status"] == "completed" and abs(s["time"] - 0.25) < 1e-12
+    assert s["status"] == "completed" and abs(s["time"] - 1.0) < 1e-12
 
 
 def test_restart_chain_stops_at_its_limit(tmp_path):
