@@ -86,12 +86,22 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--case", default="dam_break_2d")
     p.add_argument("--resolution", type=int, default=142, help="dam break: 142 gives 40,328 fluid particles")
+    p.add_argument("--resolutions", help="a sweep: comma-separated resolutions, one table row each")
     p.add_argument("--steps", type=int, default=100)
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--set", action="append", default=[])
     p.add_argument("--json", help="also write the result here")
     a = p.parse_args(argv)
+    if a.resolutions:
+        rows = [measure(a.case, int(res), a.steps, a.repeats, a.set, threads=a.threads)
+                for res in a.resolutions.split(",")]
+        if MPI.COMM_WORLD.rank == 0:
+            print(sweep_table(rows))
+            if a.json:
+                with open(a.json, "w") as f:
+                    json.dump(rows, f, indent=2)
+        return 0
     r = measure(a.case, a.resolution, a.steps, a.repeats, a.set, threads=a.threads)
     if MPI.COMM_WORLD.rank == 0:
         print(report(r))
@@ -99,6 +109,26 @@ def main(argv=None):
             with open(a.json, "w") as f:
                 json.dump(r, f, indent=2)
     return 0
+
+
+STAGES = [("neighbour search", ("neighbours",)), ("density", ("continuity", "close_density", "density_summation",
+           "number_density", "density_and_h", "equation_of_state", "ideal_gas")),
+          ("forces", ("momentum", "momentum_tvf", "wall_state", "gas_forces", "viscosity_switch", "particle_shifting")),
+          ("halo", ("halo",)), ("migration", ("migrate",)), ("output", ("output",))]
+
+
+def sweep_table(rows) -> str:
+    head = ("| case | resolution | particles | ranks | particle-steps/s per core | pairs/s per core | ms/step | "
+            + " | ".join(f"{n} ms" for n, _ in STAGES) + " |")
+    lines = [head, "|" + "---|" * (7 + len(STAGES))]
+    for r in rows:
+        st = r["stage_seconds_per_step"]
+        cores = r["ranks"] * r["threads"]
+        cells = [f"{1e3 * sum(st.get(k, 0.0) for k in keys):.3f}" for _, keys in STAGES]
+        lines.append(f"| {r['case']} | {r['resolution']} | {r['particles']} | {r['ranks']} | "
+                     f"{r['particle_steps_per_second_per_core']:.3e} | {r['neighbour_pairs_per_second'] / cores:.3e} | "
+                     f"{1e3 * r['seconds_per_step']:.2f} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":

@@ -1,7 +1,7 @@
 """Neighbour search: a cell-linked list and a compressed neighbour list.
 
-Cells are cubes of side ``cell_size`` (at least the largest interaction radius) on a grid
-aligned to the *global* domain origin, so a particle falls in the same global cell on every
+Cells are cubes of side ``cell_size`` = radius / ``REACH`` on a grid aligned to the *global*
+domain origin, so a particle falls in the same global cell on every
 rank. A rank bins its owned and ghost rows into the part of that grid they cover (plus one
 empty layer around it, so the 3^d stencil never leaves the grid), with a counting sort.
 
@@ -22,6 +22,9 @@ from numba import njit
 from .specialise import by_dimension
 
 
+REACH = 2  # cells per interaction radius
+
+
 class CellGrid:
     """Rows binned into global cells: ``rows[cell_start[c]:cell_start[c + 1]]`` lie in local cell c.
 
@@ -29,12 +32,13 @@ class CellGrid:
     sequentially instead of through the row indirection.
     """
 
-    def __init__(self, origin, cell_size, x, ids):
+    def __init__(self, origin, radius, x, ids):
         self.dim = x.shape[1]
-        self.cell_size = float(cell_size)
+        self.cell_size = float(radius) / REACH
         self.origin = np.ascontiguousarray(origin, dtype=np.float64)
         self.cell_of, self.cell_start, self.rows, self.shape = bin_rows(x, ids, self.origin, self.cell_size)
         self.stencil = stencil_offsets(self.shape)
+        self.span = 2 * REACH + 1  # cells in each contiguous run along the last axis
         self.x_sorted = x[self.rows]
 
 
@@ -67,13 +71,13 @@ def bin_rows(x, ids, origin, cell_size):
     shape = np.empty(dim, np.int64)
     ncells = 1
     for d in range(dim):
-        shape[d] = hi[d] - lo[d] + 3  # one empty layer each side: the stencil never leaves the grid
+        shape[d] = hi[d] - lo[d] + 1 + 2 * REACH  # empty layers each side: the stencil never leaves the grid
         ncells *= shape[d]
     cell_of = np.empty(n, np.int32)  # int32: a rank holds fewer than 2^31 cells and rows
     for i in range(n):
         c = 0
         for d in range(dim):
-            c = c * shape[d] + (_global_cell(x, i, d, origin, inv) - lo[d] + 1)
+            c = c * shape[d] + (_global_cell(x, i, d, origin, inv) - lo[d] + REACH)
         cell_of[i] = c
     start = np.zeros(ncells + 1, np.int64)
     for i in range(n):
@@ -101,24 +105,25 @@ def bin_rows(x, ids, origin, cell_size):
 
 @njit(cache=True)
 def stencil_offsets(shape):
-    """Linear offsets of the first of each run of 3 stencil cells along the last axis.
+    """Linear offsets of the first cell of each run of 2 REACH + 1 stencil cells along the last axis.
 
-    The 3^d cells around a cell, walked in one fixed order on every rank: lexicographic in the
-    global cell offsets (o_0, ..., o_{d-1}), last axis fastest, whatever the local grid's shape.
-    Along the last axis three neighbouring cells are adjacent in the row-major grid, so their
-    rows are one contiguous range ``rows[cell_start[c]:cell_start[c + 3]]``: the search walks
-    3^(d-1) ranges, not 3^d cells, in exactly that order.
+    The (2 REACH + 1)^d cells around a cell, walked in one fixed order on every rank:
+    lexicographic in the global cell offsets (o_0, ..., o_{d-1}), last axis fastest, whatever the
+    local grid's shape. Along the last axis the cells of a run are adjacent in the row-major
+    grid, so their rows are one contiguous range ``rows[cell_start[c]:cell_start[c + span]]``:
+    the search walks (2 REACH + 1)^(d-1) ranges, in exactly that order.
     """
     dim = shape.shape[0]
-    n = 3 ** (dim - 1)
+    w = 2 * REACH + 1
+    n = w ** (dim - 1)
     out = np.empty(n, np.int64)
     for k in range(n):
         rem = k
-        off = -1  # the run along the last axis starts at offset -1
+        off = -REACH  # the run along the last axis starts REACH cells back
         stride = shape[dim - 1]
         for d in range(dim - 2, -1, -1):
-            o = rem % 3 - 1
-            rem //= 3
+            o = rem % w - REACH
+            rem //= w
             off += o * stride
             stride *= shape[d]
         out[k] = off
@@ -126,7 +131,7 @@ def stencil_offsets(shape):
 
 
 @njit(inline="always")
-def _neighbours_fixed_body(x, xs, dim, n_query, cell_of, cell_start, rows, stencil, radius, start, nbr):
+def _neighbours_fixed_body(x, xs, dim, n_query, cell_of, cell_start, rows, stencil, span, radius, start, nbr):
     """Fill start[0:n_query+1] and nbr; returns the number of pairs, or -1 if nbr is too short."""
     r2max = radius * radius
     cap = nbr.shape[0]
@@ -139,7 +144,7 @@ def _neighbours_fixed_body(x, xs, dim, n_query, cell_of, cell_start, rows, stenc
         xi2 = x[i, 2] if dim > 2 else 0.0
         for s in range(stencil.shape[0]):
             c = ci + stencil[s]
-            a, b = cell_start[c], cell_start[c + 3]
+            a, b = cell_start[c], cell_start[c + span]
             if k + (b - a) > cap:
                 return -1  # too small: the caller retries with more room
             for jj in range(a, b):
@@ -160,7 +165,7 @@ def _neighbours_fixed_body(x, xs, dim, n_query, cell_of, cell_start, rows, stenc
 
 
 @njit(inline="always")
-def _neighbours_variable_body(x, xs, dim, h, kappa, n_query, cell_of, cell_start, rows, stencil, start, nbr):
+def _neighbours_variable_body(x, xs, dim, h, kappa, n_query, cell_of, cell_start, rows, stencil, span, start, nbr):
     """As _neighbours_fixed, with the symmetric radius kappa max(h_i, h_j) of each pair."""
     cap = nbr.shape[0]
     k = 0
@@ -170,7 +175,7 @@ def _neighbours_variable_body(x, xs, dim, h, kappa, n_query, cell_of, cell_start
         hi = h[i]
         for s in range(stencil.shape[0]):
             c = ci + stencil[s]
-            a, b = cell_start[c], cell_start[c + 3]
+            a, b = cell_start[c], cell_start[c + span]
             if k + (b - a) > cap:
                 return -1
             for jj in range(a, b):
@@ -189,16 +194,17 @@ def _neighbours_variable_body(x, xs, dim, h, kappa, n_query, cell_of, cell_start
 
 def _fixed_variant(dim):
     @njit(cache=True)
-    def neighbours_d(x, xs, n_query, cell_of, cell_start, rows, stencil, radius, start, nbr):
-        return _neighbours_fixed_body(x, xs, dim, n_query, cell_of, cell_start, rows, stencil, radius, start, nbr)
+    def neighbours_d(x, xs, n_query, cell_of, cell_start, rows, stencil, span, radius, start, nbr):
+        return _neighbours_fixed_body(x, xs, dim, n_query, cell_of, cell_start, rows, stencil, span, radius, start,
+                                      nbr)
     return neighbours_d
 
 
 def _variable_variant(dim):
     @njit(cache=True)
-    def neighbours_d(x, xs, h, kappa, n_query, cell_of, cell_start, rows, stencil, start, nbr):
-        return _neighbours_variable_body(x, xs, dim, h, kappa, n_query, cell_of, cell_start, rows, stencil, start,
-                                         nbr)
+    def neighbours_d(x, xs, h, kappa, n_query, cell_of, cell_start, rows, stencil, span, start, nbr):
+        return _neighbours_variable_body(x, xs, dim, h, kappa, n_query, cell_of, cell_start, rows, stencil, span,
+                                         start, nbr)
     return neighbours_d
 
 
@@ -231,10 +237,10 @@ class NeighbourList:
         while True:
             if h is None:
                 k = _neighbours_fixed(x, grid.x_sorted, x.shape[1], n_query, grid.cell_of, grid.cell_start,
-                                      grid.rows, grid.stencil, float(radius), start, self._buf)
+                                      grid.rows, grid.stencil, grid.span, float(radius), start, self._buf)
             else:
                 k = _neighbours_variable(x, grid.x_sorted, x.shape[1], h, float(kappa), n_query, grid.cell_of,
-                                         grid.cell_start, grid.rows, grid.stencil, start, self._buf)
+                                         grid.cell_start, grid.rows, grid.stencil, grid.span, start, self._buf)
             if k >= 0:
                 break
             self._buf = np.empty(int(1.2 * self._buf.shape[0]) + 4096, np.int32)
@@ -259,6 +265,7 @@ def brute_force_neighbours(x, n_query, radius):
 
 @njit(cache=True)
 def cell_order(x, ids, n, origin, cell_size):
-    """Permutation of rows [0, n) sorting them by (cell, id): neighbours end up close in memory."""
+    """Permutation of rows [0, n) sorting them by (cell, id) for cells of ``cell_size``: rows
+    that are neighbours in space end up close in memory."""
     cell_of, start, rows, shape = bin_rows(x[:n], ids[:n], origin, cell_size)
     return rows
