@@ -46,7 +46,11 @@ class FluidBlock(Builder):
 
     def __init__(self, spec, dx, physics):
         self.lo, self.hi, self.dx = np.array(spec["lo"]), np.array(spec["hi"]), dx
-        self.counts = _counts(self.lo, self.hi, dx)
+        self.wave = spec.get("surface_wave")
+        top = self.hi.copy()
+        if self.wave:  # the lattice reaches the highest crest; points above the surface are dropped
+            top[-1] += abs(self.wave["amplitude"])
+        self.counts = _counts(self.lo, top, dx)
         self.v = np.array(spec["velocity"] if spec["velocity"] is not None else np.zeros(len(self.lo)))
         self.hydrostatic = spec["hydrostatic"]
         self.physics = physics
@@ -54,14 +58,24 @@ class FluidBlock(Builder):
     def size(self):
         return int(np.prod(self.counts))
 
+    def _surface(self, x):
+        """Height of the free surface above each point (last axis)."""
+        if not self.wave:
+            return np.full(len(x), self.hi[-1])
+        return self.hi[-1] + self.wave["amplitude"] * np.cos(self.wave["wavenumber"] * (x[:, 0] - self.lo[0]))
+
     def points(self, start, stop):
         x = _lattice(self.lo, self.counts, self.dx, start, stop)
+        if self.wave:
+            x = x[x[:, -1] < self._surface(x)]
         eos = self.physics["eos"]
         p = np.zeros(len(x))
         if self.hydrostatic:
             g = np.asarray(self.physics["gravity"])
-            # the free surface is the block's face that gravity points away from
-            surface = np.where(g < 0, self.hi, self.lo)
+            # the free surface is the block's face that gravity points away from (displaced, with a wave)
+            surface = np.where(g < 0, self.hi, self.lo) * np.ones_like(x)
+            if self.wave:
+                surface[:, -1] = self._surface(x)
             p = eos["rho0"] * ((x - surface) * g).sum(axis=1)
         rho = density_for_pressure(p, eos)
         return {"x": x, "v": np.broadcast_to(self.v, x.shape).copy(), "rho": rho, "p": p + eos["background_pressure"]}
@@ -96,6 +110,8 @@ class Walls(Builder):
         self.counts = _counts(self.outer_lo, self.outer_hi, dx)
         self.rho0 = physics["eos"]["rho0"]
         self.pb = physics["eos"]["background_pressure"]
+        self.velocity = np.array(spec["velocity"], float) if spec.get("velocity") is not None else None
+        self.moving = spec.get("moving_sides") or sides
 
     def size(self):
         return int(np.prod(self.counts))
@@ -104,8 +120,17 @@ class Walls(Builder):
         x = _lattice(self.outer_lo, self.counts, self.dx, start, stop)
         outside = np.any((x < self.lo) | (x > self.hi), axis=1)
         x = x[outside]
-        return {"x": x, "v": np.zeros_like(x), "rho": np.full(len(x), self.rho0),
-                "p": np.full(len(x), self.pb)}
+        v = np.zeros_like(x)
+        if self.velocity is not None:
+            # a wall particle moves if it lies beyond one of the moving faces
+            moves = np.zeros(len(x), bool)
+            for d, ax in enumerate("xyz"[: x.shape[1]]):
+                if f"{ax}-" in self.moving:
+                    moves |= x[:, d] < self.lo[d]
+                if f"{ax}+" in self.moving:
+                    moves |= x[:, d] > self.hi[d]
+            v[moves] = self.velocity
+        return {"x": x, "v": v, "rho": np.full(len(x), self.rho0), "p": np.full(len(x), self.pb)}
 
 
 class TaylorGreen(Builder):

@@ -90,6 +90,11 @@ BUILDERS = {
         "velocity": VELOCITY,
         "hydrostatic": Spec("bool", False, "start in hydrostatic equilibrium with gravity: "
                             "p = rho0 |g| (depth below the block's top), density from the EOS"),
+        "surface_wave": Section({
+            "amplitude": Spec("float", doc="A: the top face is at hi + A cos(k (x - lo)) (m)"),
+            "wavenumber": Spec("float", doc="k (rad/m); pi / (tank length) is the first sloshing mode",
+                               check=positive),
+        }, "a displaced free surface (the block's top along the last axis), at rest", optional=True),
     }, "a lattice of fluid particles filling a box, spacing dx"),
     "walls": Section({
         "type": Spec("str"),
@@ -99,6 +104,9 @@ BUILDERS = {
                       nullable=True),
         "layers": Spec("int", None, "dummy-particle layers (default: enough to fill the kernel support)",
                        check=at_least(1), nullable=True),
+        "velocity": Spec("vector", None, "velocity of the wall (m/s), which slides along itself: the particles "
+                         "stay put (a plate in a periodic direction); default at rest", length="dim", nullable=True),
+        "moving_sides": Spec("strs", None, "the sides that move with that velocity (default: all)", nullable=True),
     }, "dummy wall particles outside the faces of a box"),
     "shock_tube": Section({
         "type": Spec("str"),
@@ -235,7 +243,8 @@ WATCHDOG = Section({
 
 REFERENCE = Section({
     "type": Spec("str", doc="the exact solution or experiment the case is compared with",
-                 choices=["hydrostatic", "taylor_green", "martin_moyce", "poiseuille", "riemann", "sedov", "noh"]),
+                 choices=["hydrostatic", "taylor_green", "martin_moyce", "poiseuille", "couette", "standing_wave",
+                          "riemann", "sedov", "noh"]),
     "time": Spec("float", None, "compare at this time (default: the last snapshot)", check=positive, nullable=True),
     "window": Spec("floats", None, "the part of the domain along x compared (riemann: the tube between the "
                    "two discontinuities)", length=2, nullable=True),

@@ -79,6 +79,74 @@ def poiseuille(case, run_dir) -> dict:
     return {"error_velocity_l2": float(err), "time": s.time}
 
 
+def couette(case, run_dir) -> dict:
+    """L2 of u(y) against the start-up series solution at the last snapshot, / V0 (top plate)."""
+    s = _final(run_dir)
+    f = s.fields
+    fluid = f["kind"] == 0
+    walls = next(b for b in case["particles"] if b["type"] == "walls")
+    V0 = walls["velocity"][0]
+    nu = case["physics"]["viscosity"]["nu"]
+    blk = _fluid_block(case)
+    L = blk["hi"][1] - blk["lo"][1]
+    y = f["position"][fluid, 1] - blk["lo"][1]
+    ue = exact.couette_velocity(y, s.time, V0, L, nu)
+    err = np.sqrt(np.mean((f["velocity"][fluid, 0] - ue) ** 2)) / abs(V0)
+    return {"error_velocity_l2": float(err), "time": s.time}
+
+
+def modal_amplitude(run_dir, x_lo, length, k, width):
+    """(t, a) of every snapshot: the free surface (the highest fluid particle of each column of
+    ``width``) projected on cos(k (x - x_lo)): the amplitude of that sloshing mode alone, so
+    that higher modes and acoustic transients do not disturb the period measured from it."""
+    edges = np.arange(x_lo, x_lo + length + 1e-12, width)
+    xc = 0.5 * (edges[1:] + edges[:-1])
+    basis = np.cos(k * (xc - x_lo))
+    T, A = [], []
+    for fn in snapshots(run_dir):
+        s = read_snapshot(fn, fields=["position", "kind"])
+        x = s.fields["position"][s.fields["kind"] == 0]
+        col = np.clip(((x[:, 0] - x_lo) / width).astype(int), 0, len(xc) - 1)
+        top = np.full(len(xc), -np.inf)
+        np.maximum.at(top, col, x[:, -1])
+        ok = np.isfinite(top)
+        eta = top[ok] - top[ok].mean()
+        T.append(s.time)
+        A.append(2.0 * np.mean(eta * basis[ok]))
+    return np.array(T), np.array(A)
+
+
+def damped_cosine_period(t, a, w_lo, w_hi):
+    """Period of the least-squares fit a ~ c + e^(-l t) (b1 cos w t + b2 sin w t), w and l on grids."""
+    best = None
+    for w in np.linspace(w_lo, w_hi, 2001):
+        for lam in np.linspace(0.0, 2.0, 41):
+            e = np.exp(-lam * t)
+            M = np.stack([np.ones_like(t), e * np.cos(w * t), e * np.sin(w * t)], axis=1)
+            c = np.linalg.lstsq(M, a, rcond=None)[0]
+            r = float(((M @ c - a) ** 2).sum())
+            if best is None or r < best[0]:
+                best = (r, w, lam, float(np.hypot(c[1], c[2])))
+    return 2 * np.pi / best[1], best[2], best[3]
+
+
+def standing_wave(case, run_dir) -> dict:
+    """Period of the first sloshing mode against the linear dispersion relation
+    omega^2 = g k tanh(k d) (d the undisturbed depth): the surface's projection on cos(k x),
+    fitted by a damped cosine."""
+    blk = _fluid_block(case)
+    k, A = blk["surface_wave"]["wavenumber"], blk["surface_wave"]["amplitude"]
+    d = blk["hi"][-1] - blk["lo"][-1]
+    g = float(np.linalg.norm(case["physics"]["gravity"]))
+    omega = np.sqrt(g * k * np.tanh(k * d))
+    dx = case["length"] / case["resolution"]
+    t, a = modal_amplitude(run_dir, blk["lo"][0], blk["hi"][0] - blk["lo"][0], k, 2 * dx)
+    period, decay, amp = damped_cosine_period(t, a, 0.5 * omega, 1.5 * omega)
+    return {"error_period": abs(period * omega / (2 * np.pi) - 1.0), "period": period,
+            "exact_period": float(2 * np.pi / omega), "decay_rate": decay, "modal_amplitude": amp,
+            "amplitude_over_depth": A / d}
+
+
 def load_table(name: str) -> np.ndarray:
     return np.loadtxt(DATA / name, delimiter=",", comments="#", skiprows=3 if "martin" in name else 2)
 
@@ -240,7 +308,7 @@ def noh(case, run_dir) -> dict:
 
 
 METRICS = {"hydrostatic": hydrostatic, "taylor_green": taylor_green, "poiseuille": poiseuille,
-           "martin_moyce": martin_moyce, "riemann": riemann, "sedov": sedov, "noh": noh}
+           "martin_moyce": martin_moyce, "couette": couette, "standing_wave": standing_wave, "riemann": riemann, "sedov": sedov, "noh": noh}
 
 
 def evaluate(case: dict, run_dir) -> dict | None:

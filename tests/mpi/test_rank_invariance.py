@@ -15,6 +15,8 @@ CASES = {
     "dam_break": ["dam_break_2d", "--set", "resolution=16"],
     # periodic in both directions: transport velocity, BQL, quintic spline, self-images on one rank
     "periodic": ["taylor_green_2d", "--set", "resolution=24"],
+    # a moving plate: walls with a velocity, periodic in x
+    "couette": ["couette_2d"],
     # periodic channel between walls, no-slip viscous walls
     "channel": ["poiseuille_2d"],
     # gas, 1D: adaptive h, energy equation, the decomposition cuts a line
@@ -34,7 +36,8 @@ def _sorted_final(out):
 def test_bitwise_identical_on_1_2_3_ranks(tmp_path, name):
     steps = 60
     results = {}
-    for ranks in (1, 2, 3):
+    counts = (1, 2, 3, 4) if name == "dam_break" else (1, 2, 3)
+    for ranks in counts:
         out = tmp_path / f"r{ranks}"
         # a low threshold forces repartitions during the run, so migration after a rebalance is exercised
         run_cli(ranks, *CASES[name], "--steps", str(steps), "--set", "parallel.rebalance_threshold=1.001",
@@ -45,7 +48,7 @@ def test_bitwise_identical_on_1_2_3_ranks(tmp_path, name):
             assert summary["rebalances"] >= 1, summary
         results[ranks] = _sorted_final(out)
     s1, f1 = results[1]
-    for ranks in (2, 3):
+    for ranks in counts[1:]:
         s, f = results[ranks]
         assert s.step == s1.step and s.time == s1.time  # the same dt sequence, bit for bit
         for k in f1:

@@ -175,3 +175,19 @@ def test_exchange_plan_refreshes_stale_fields_and_reuses_current_ones():
     assert eos[2] is False  # rho was just recomputed on owned rows only, so it must be refreshed
     initial, program = plan_exchanges(s.stages)
     assert [i[1] for i in program if i[0] == "halo"] == [["rho", "p"]]
+
+
+def test_a_periodic_run_conserves_total_momentum(tmp_path):
+    """Plain WCSPH in a periodic box without body force: total momentum stays at round-off."""
+    from mpi4py import MPI
+
+    from sph_mpi.driver import Simulation
+
+    case = load_case("taylor_green_2d", ["physics.transport_velocity=null", "resolution=20",
+                                         "particles.0.perturbation=0.3"])
+    sim = Simulation(case, MPI.COMM_WORLD, None)
+    sim.initialise()
+    b0 = sim.budget()
+    sim.run(max_steps=100)
+    b1 = sim.budget()
+    assert np.abs(np.subtract(b1["momentum"], b0["momentum"])).max() < 1e-13 * b0["momentum_magnitude_sum"]

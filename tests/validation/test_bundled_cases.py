@@ -80,3 +80,20 @@ def test_poiseuille_steady_profile(tmp_path):
     case, out = run_case(tmp_path, "poiseuille_2d")
     err = evaluate(case, out)
     assert err["error_velocity_l2"] <= 0.01, err
+
+
+def test_couette_start_up(tmp_path):
+    """L2 of u(y) against the start-up series solution <= 1 % of the plate speed."""
+    case, out = run_case(tmp_path, "couette_2d")
+    err = evaluate(case, out)
+    assert err["error_velocity_l2"] <= 0.01, err
+
+
+def test_standing_wave_period_against_the_dispersion_relation(tmp_path):
+    """The first sloshing mode against omega^2 = g k tanh(k d). Measured: the period is 5 % short
+    at resolution 25 (4.7 % at 40): this WCSPH free surface restores about 11 % more strongly
+    than linear theory. The bound records that accuracy; it is not the theory's."""
+    case, out = run_case(tmp_path, "standing_wave_2d")
+    err = evaluate(case, out)
+    assert err["modal_amplitude"] > 0.5 * case["particles"][0]["surface_wave"]["amplitude"], err  # it sloshes
+    assert err["error_period"] <= 0.06, err
