@@ -18,7 +18,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import re
 import subprocess
 import sys
 import tempfile
@@ -95,7 +94,7 @@ def main(argv=None):
     s = sim.run()
     share = s["stage_seconds"].get("output", 0.0) / s["stepping_seconds"]
     if comm.rank == 0:
-        for k, v in results.items():
+        for v in results.values():
             v["ratio"] = v["snapshot_MBps"] / v["dd_MBps"]
         print(f"{a.particles} particles ({nbytes / 1e6:.1f} MB) on {comm.size} rank(s), folder {d}")
         for k, v in results.items():

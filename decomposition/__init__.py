@@ -14,7 +14,6 @@ interaction radius.
 from __future__ import annotations
 
 import numpy as np
-from mpi4py import MPI
 
 from .domain import Domain
 from .exchange import HaloPlan, migrate
@@ -47,9 +46,3 @@ class Decomposition:
     def halo_plan(self, x: np.ndarray, n_owned: int, radius: float) -> HaloPlan:
         """Collective: the ghost plan for the current owned positions."""
         return HaloPlan(self.comm, self.tree, self.domain, x, n_owned, radius)
-
-    def load_imbalance(self, local_load: float) -> float:
-        """max / mean of a per-rank load (collective)."""
-        loads = np.array(self.comm.allgather(float(local_load)))
-        mean = loads.mean()
-        return float(loads.max() / mean) if mean > 0 else 1.0

@@ -79,7 +79,7 @@ def bin_rows(x, ids, origin, cell_size):
         for d in range(dim):
             c = c * shape[d] + (_global_cell(x, i, d, origin, inv) - lo[d] + REACH)
         cell_of[i] = c
-    start = np.zeros(ncells + 1, np.int64)
+    start = np.zeros(ncells + 1, np.int32)  # int32 offsets: the grid covers empty space too
     for i in range(n):
         start[cell_of[i] + 1] += 1
     for c in range(ncells):

@@ -8,7 +8,6 @@ projection of every particle onto that plane (``--slice none``).
 
 from __future__ import annotations
 
-import argparse
 import glob
 import os
 import re

@@ -193,7 +193,8 @@ def study_main(argv) -> int:
         res = [int(r) for r in a.resolution.split(",")]
         ranks = [int(r) for r in a.ranks.split(",")]
     except ValueError:
-        raise CaseError(f"--resolution and --ranks take comma-separated integers, not {a.resolution!r}, {a.ranks!r}")
+        raise CaseError(f"--resolution and --ranks take comma-separated integers, not {a.resolution!r}, "
+                        f"{a.ranks!r}") from None
     vary = None
     if a.vary:
         if "=" not in a.vary:

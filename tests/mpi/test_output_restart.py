@@ -113,9 +113,21 @@ def _wait_for(out, pattern, count, proc, timeout=90):
         time.sleep(0.05)
 
 
-def _rank_pids(mpirun_pid):
-    out = subprocess.run(["pgrep", "-P", str(mpirun_pid)], capture_output=True, text=True).stdout
-    return [int(p) for p in out.split()]
+def _rank_pids(mpirun_pid, count, timeout=30):
+    """The pids of mpirun's children that run sph_mpi (not any helper it may start)."""
+    t0 = time.time()
+    while True:
+        out = subprocess.run(["pgrep", "-P", str(mpirun_pid)], capture_output=True, text=True).stdout
+        pids = []
+        for p in out.split():
+            try:
+                if b"sph_mpi" in open(f"/proc/{p}/cmdline", "rb").read():
+                    pids.append(int(p))
+            except OSError:
+                pass
+        if len(pids) == count or time.time() - t0 > timeout:
+            return sorted(pids)
+        time.sleep(0.1)
 
 
 @pytest.mark.parametrize("sig", ["TERM", "USR1"])
@@ -124,15 +136,15 @@ def test_a_batch_time_limit_signal_checkpoints_and_the_run_continues_bitwise(tmp
     out = tmp_path / "run"
     p = _start(2, out, "--set", "output.every=null", "--set", "output.every_steps=20", "--steps", "100000")
     _wait_for(out, "snapshot_*.h5", 2, p)
-    ranks = _rank_pids(p.pid)
-    assert len(ranks) == 2
+    ranks = _rank_pids(p.pid, 2)
+    assert len(ranks) == 2, ranks
     os.kill(ranks[1], getattr(signal, "SIG" + sig))  # one rank first: the others must follow
     time.sleep(0.2)
     os.kill(ranks[0], getattr(signal, "SIG" + sig))
     stdout, stderr = p.communicate(timeout=60)
-    assert p.returncode == 0, stderr
+    assert p.returncode == 0, stdout + stderr
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["status"] == f"interrupted by SIG{sig}"
+    assert summary["status"] == f"interrupted by SIG{sig}", (summary["status"], stdout + stderr)
     step = summary["steps"]
     ck = out / f"checkpoint_{step:06d}.h5"
     assert ck.exists()

@@ -7,9 +7,7 @@ argv: OUTDIR
 import sys
 
 import numpy as np
-from mpi4py import MPI
 
-from sph_mpi.case import load_case
 from sph_mpi.cli import main
 
 OUT = sys.argv[1]

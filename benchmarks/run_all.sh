@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Regenerate every measured result in benchmarks/results/ (about 15 minutes on 2 cores).
+# Each file starts with the command that produced it. Runs one benchmark at a time, so that
+# they do not disturb each other's timings. PySPH must be installed first:
+#   .venv/bin/python benchmarks/vs_pysph.py --install
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+export NUMBA_CACHE_DIR=${NUMBA_CACHE_DIR:-$PWD/.numba_cache}
+R=benchmarks/results
+mkdir -p "$R"
+py=.venv/bin/python
+record() {  # record FILE COMMAND...: the command, then its output
+  local f=$1; shift
+  { echo "\`\`\`"; echo "\$ $*"; echo "\`\`\`"; echo; "$@"; } > "$f.tmp" 2>&1 && mv "$f.tmp" "$f"
+}
+date -u > "$R/when.txt"; grep -m1 "model name" /proc/cpuinfo >> "$R/when.txt"; nproc >> "$R/when.txt"
+record "$R/throughput_2d.md" $py benchmarks/throughput.py --resolutions 50,100,142,200 --steps 60 --repeats 3
+record "$R/throughput_3d.md" $py benchmarks/throughput.py --case dam_break_3d --resolutions 10,16,24 --steps 30 --repeats 2
+record "$R/memory.md" $py benchmarks/memory.py --resolutions 100,250
+record "$R/memory_no_backup.md" $py benchmarks/memory.py --resolutions 100,250 --set watchdog.backup_every=null
+record "$R/scaling_2cores.md" $py benchmarks/scaling.py --ranks 1,2 --rounds 3 --steps 100 --ceiling
+record "$R/io_bandwidth.md" mpirun -n 2 $py benchmarks/io_bandwidth.py
+if [ -x .venv-pysph/bin/python ]; then
+  record "$R/vs_pysph_log.md" $py benchmarks/vs_pysph.py --out "$R"
+fi
+record "$R/stability_run.md" .venv/bin/sph-mpi stability --output /tmp/sph_stability
+cp /tmp/sph_stability/stability.md /tmp/sph_stability/stability.csv "$R/"
+.venv/bin/sph-mpi study taylor_green_2d --resolution 16,24,32,50 --set time.end=0.5 --set output.every=0.25 \
+  --output /tmp/sph_study_tg > /dev/null
+mkdir -p "$R/study_taylor_green"; cp /tmp/sph_study_tg/study.* /tmp/sph_study_tg/error_vs_runtime.png "$R/study_taylor_green/"
+.venv/bin/sph-mpi study dam_break_2d --resolution 20,25,40 --vary physics.walls.slip=no_slip,free_slip \
+  --set time.end=0.58 --set output.every=0.0113 --output /tmp/sph_study_db > /dev/null
+mkdir -p "$R/study_dam_break"; cp /tmp/sph_study_db/study.* /tmp/sph_study_db/error_vs_runtime.png "$R/study_dam_break/"
+.venv/bin/sph-mpi study sod_1d --resolution 320,640,1280,2560 --output /tmp/sph_study_sod > /dev/null
+mkdir -p "$R/study_sod"; cp /tmp/sph_study_sod/study.* /tmp/sph_study_sod/error_vs_runtime.png "$R/study_sod/"
+echo done
