@@ -10,9 +10,6 @@ from __future__ import annotations
 import logging
 import sys
 
-_configured = False
-
-
 class _RankFormatter(logging.Formatter):
     def __init__(self, rank: int, size: int):
         super().__init__()
@@ -27,7 +24,6 @@ class _RankFormatter(logging.Formatter):
 
 def setup_logging(rank: int = 0, size: int = 1, level: int = logging.INFO) -> None:
     """Route the ``sph_mpi`` loggers to stderr (warnings) and stdout (rank 0's progress)."""
-    global _configured
     root = logging.getLogger("sph_mpi")
     for h in list(root.handlers):
         root.removeHandler(h)
@@ -44,7 +40,6 @@ def setup_logging(rank: int = 0, size: int = 1, level: int = logging.INFO) -> No
         root.addHandler(out)
     root.setLevel(level if rank == 0 else logging.WARNING)
     root.propagate = False
-    _configured = True
 
 
 def get_logger(name: str) -> logging.Logger:
