@@ -26,6 +26,7 @@ import time
 from collections import defaultdict
 from pathlib import Path
 
+import numba
 import numpy as np
 from mpi4py import MPI
 
@@ -243,14 +244,16 @@ class Simulation:
         t2 = time.perf_counter()
         tm["halo"] += t2 - t1
         grid = CellGrid(self.domain.lo, radius, st["x"], st["id"])
+        inert = None if sch.inert_kind is None else st["kind"] == sch.inert_kind
+        slabs = numba.get_num_threads()  # one slab of the pair sums per thread
         if sch.variable_h:
             reach = self.h_reach * st["h"]
-            self.nl.build(grid, st["x"], st.n_owned, h=reach, kappa=sch.kernel.kappa)
+            self.nl.build(grid, st["x"], st.n_owned, h=reach, kappa=sch.kernel.kappa, inert=inert, slabs=slabs)
             for stage in sch.stages:
                 if stage.reports:  # how far each h may grow: the list holds everyone within that
                     stage.reach = np.minimum(reach[: st.n_owned], self._h_cap)
         else:
-            self.nl.build(grid, st["x"], st.n_owned, radius=radius)
+            self.nl.build(grid, st["x"], st.n_owned, radius=radius, inert=inert, slabs=slabs)
         tm["neighbours"] += time.perf_counter() - t2
 
     def _run_stages(self, dt: float) -> None:

@@ -1,17 +1,22 @@
-"""Neighbour search: a cell-linked list and a compressed neighbour list.
+"""Neighbour search: a cell-linked list and a half neighbour list in canonical order.
 
 Cells are cubes of side ``cell_size`` = radius / ``REACH`` on a grid aligned to the *global*
-domain origin, so a particle falls in the same global cell on every
-rank. A rank bins its owned and ghost rows into the part of that grid they cover (plus one
-empty layer around it, so the 3^d stencil never leaves the grid), with a counting sort.
+domain origin, so a particle falls in the same global cell on every rank. A rank bins its
+owned and ghost rows into the part of that grid they cover (plus REACH empty layers around
+it, so the stencil never leaves the grid), with a counting sort.
 
-Canonical order (DESIGN.md section 4): inside each cell the rows are sorted by global id, and
-the stencil is walked in one fixed order. Every neighbour list therefore lists a particle's
-neighbours in an order that depends on positions and ids only, never on which rank holds which
-particle or in which row: sums over it are bitwise identical on any number of ranks.
+Canonical order (DESIGN.md section 4): cells in lexicographic order of their global
+coordinates, the rows inside a cell by global id. It depends on positions and ids only, never
+on which rank holds which particle or in which row.
 
-The neighbour list is CSR: the neighbours of row i are ``nbr[start[i]:start[i + 1]]``; a row is
-its own first-or-later neighbour (r = 0), which the density sum needs and the gradient terms skip.
+The list is a *half* list: each pair within reach is stored once, in the row of whichever of
+the two comes first in canonical order, and a row's partners are listed in canonical order. A
+pair kernel visits the rows in canonical order and adds each pair's terms to both rows, so
+every row receives its terms in canonical order of the partner -- the same order on any
+number of ranks and threads, hence bitwise identical sums -- and each pair's distance, kernel
+and shared factors are computed once instead of twice. :meth:`NeighbourList.full` derives the
+gather view (every neighbour of a row, itself included, in the same canonical order) for the
+few computations that need all of a row's neighbours at once.
 """
 
 from __future__ import annotations
@@ -28,8 +33,10 @@ REACH = 2  # cells per interaction radius
 class CellGrid:
     """Rows binned into global cells: ``rows[cell_start[c]:cell_start[c + 1]]`` lie in local cell c.
 
-    ``x_sorted`` holds the positions in that order, so the neighbour search reads them
-    sequentially instead of through the row indirection.
+    That order is the canonical one: cells in lexicographic order of their global coordinates,
+    rows inside a cell by global id. ``x_sorted`` holds the positions in that order, so the
+    neighbour search reads them sequentially instead of through the row indirection; ``pos``
+    maps a row to its canonical position.
     """
 
     def __init__(self, origin, radius, x, ids):
@@ -40,6 +47,8 @@ class CellGrid:
         self.stencil = stencil_offsets(self.shape)
         self.span = 2 * REACH + 1  # cells in each contiguous run along the last axis
         self.x_sorted = x[self.rows]
+        self.pos = np.empty_like(self.rows)  # canonical position of each row: the inverse of rows
+        self.pos[self.rows] = np.arange(self.rows.shape[0], dtype=self.rows.dtype)
 
 
 @njit(cache=True, inline="always")
@@ -130,21 +139,34 @@ def stencil_offsets(shape):
     return out
 
 
+# flag bits of a row: owned, and taking part in pair sums (not inert); a pair is kept when at
+# least one of its rows is owned and at least one is not inert
+_OWNED, _ACTIVE = 1, 2
+_KEEP = _OWNED | _ACTIVE
+
+
 @njit(inline="always")
-def _neighbours_fixed_body(x, xs, dim, n_query, cell_of, cell_start, rows, stencil, span, radius, start, nbr):
-    """Fill start[0:n_query+1] and nbr; returns the number of pairs, or -1 if nbr is too short."""
+def _half_fixed_body(xs, dim, cell_of, cell_start, rows, stencil, span, flag, radius, start, nbr):
+    """Fill start[0:n+1] and nbr with the half list; returns the number of pairs, or -1 if nbr is
+    too short. Row slot q is the row at canonical position q."""
     r2max = radius * radius
     cap = nbr.shape[0]
+    n = rows.shape[0]
+    mid = stencil.shape[0] // 2  # the run holding the row's own cell
     k = 0
     start[0] = 0
-    for i in range(n_query):
+    for q in range(n):
+        i = rows[q]
         ci = cell_of[i]
-        xi0 = x[i, 0]
-        xi1 = x[i, 1] if dim > 1 else 0.0
-        xi2 = x[i, 2] if dim > 2 else 0.0
-        for s in range(stencil.shape[0]):
+        fi = flag[i]
+        xi0 = xs[q, 0]
+        xi1 = xs[q, 1] if dim > 1 else 0.0
+        xi2 = xs[q, 2] if dim > 2 else 0.0
+        for s in range(mid, stencil.shape[0]):  # runs before the own one hold earlier rows only
             c = ci + stencil[s]
             a, b = cell_start[c], cell_start[c + span]
+            if s == mid:
+                a = q + 1  # the own run: the rows after this one
             if k + (b - a) > cap:
                 return -1  # too small: the caller retries with more room
             for jj in range(a, b):
@@ -156,64 +178,153 @@ def _neighbours_fixed_body(x, xs, dim, n_query, cell_of, cell_start, rows, stenc
                 if dim > 2:
                     d2 = xi2 - xs[jj, 2]
                     r2 += d2 * d2
-                # Branch-free: always store, advance only when within reach. In a disordered
-                # flow the accept/reject pattern is random, and a branch here mispredicts often.
-                nbr[k] = rows[jj]
-                k += r2 < r2max
-        start[i + 1] = k
+                j = rows[jj]
+                # Branch-free: always store, advance only for a pair within reach that someone
+                # needs. In a disordered flow the accept/reject pattern is random, and a branch
+                # here mispredicts often.
+                nbr[k] = j
+                k += (r2 < r2max) & ((fi | flag[j]) == _KEEP)
+        start[q + 1] = k
     return k
 
 
 @njit(inline="always")
-def _neighbours_variable_body(x, xs, dim, h, kappa, n_query, cell_of, cell_start, rows, stencil, span, start, nbr):
-    """As _neighbours_fixed, with the symmetric radius kappa max(h_i, h_j) of each pair."""
+def _half_variable_body(xs, dim, h, kappa, cell_of, cell_start, rows, stencil, span, flag, start, nbr):
+    """As _half_fixed_body, with the symmetric radius kappa max(h_i, h_j) of each pair."""
     cap = nbr.shape[0]
+    n = rows.shape[0]
+    mid = stencil.shape[0] // 2
     k = 0
     start[0] = 0
-    for i in range(n_query):
+    for q in range(n):
+        i = rows[q]
         ci = cell_of[i]
+        fi = flag[i]
         hi = h[i]
-        for s in range(stencil.shape[0]):
+        for s in range(mid, stencil.shape[0]):
             c = ci + stencil[s]
             a, b = cell_start[c], cell_start[c + span]
+            if s == mid:
+                a = q + 1
             if k + (b - a) > cap:
                 return -1
             for jj in range(a, b):
                 j = rows[jj]
                 r2 = 0.0
                 for d in range(dim):
-                    dx = x[i, d] - xs[jj, d]
+                    dx = xs[q, d] - xs[jj, d]
                     r2 += dx * dx
                 hij = hi if hi > h[j] else h[j]
                 rad = kappa * hij
                 nbr[k] = j  # branch-free, as in the fixed-radius search
-                k += r2 < rad * rad
-        start[i + 1] = k
+                k += (r2 < rad * rad) & ((fi | flag[j]) == _KEEP)
+        start[q + 1] = k
     return k
 
 
 def _fixed_variant(dim):
     @njit(cache=True)
-    def neighbours_d(x, xs, n_query, cell_of, cell_start, rows, stencil, span, radius, start, nbr):
-        return _neighbours_fixed_body(x, xs, dim, n_query, cell_of, cell_start, rows, stencil, span, radius, start,
-                                      nbr)
-    return neighbours_d
+    def half_fixed_d(xs, cell_of, cell_start, rows, stencil, span, flag, radius, start, nbr):
+        return _half_fixed_body(xs, dim, cell_of, cell_start, rows, stencil, span, flag, radius, start, nbr)
+    return half_fixed_d
 
 
 def _variable_variant(dim):
     @njit(cache=True)
-    def neighbours_d(x, xs, h, kappa, n_query, cell_of, cell_start, rows, stencil, span, start, nbr):
-        return _neighbours_variable_body(x, xs, dim, h, kappa, n_query, cell_of, cell_start, rows, stencil, span,
-                                         start, nbr)
-    return neighbours_d
+    def half_variable_d(xs, h, kappa, cell_of, cell_start, rows, stencil, span, flag, start, nbr):
+        return _half_variable_body(xs, dim, h, kappa, cell_of, cell_start, rows, stencil, span, flag, start, nbr)
+    return half_variable_d
 
 
-_neighbours_fixed = by_dimension(_neighbours_fixed_body, _fixed_variant, 2)
-_neighbours_variable = by_dimension(_neighbours_variable_body, _variable_variant, 2)
+_half_fixed = by_dimension(_half_fixed_body, _fixed_variant, 1)
+_half_variable = by_dimension(_half_variable_body, _variable_variant, 1)
+
+@njit(cache=True)
+def _row_flags(n_rows, n_owned, inert, flag):
+    for i in range(n_rows):
+        f = _OWNED if i < n_owned else 0
+        if inert.shape[0] == 0 or not inert[i]:
+            f |= _ACTIVE
+        flag[i] = f
+
+
+@njit(cache=True)
+def _slabs_are_valid(start, nbr, pos, bounds):
+    """True if every pair of a slab ends in the same or the next slab (what the two-phase
+    threaded pair sums rely on)."""
+    for t in range(bounds.shape[0] - 2):
+        limit = bounds[t + 2]
+        for q in range(bounds[t], bounds[t + 1]):
+            if start[q + 1] > start[q] and pos[nbr[start[q + 1] - 1]] >= limit:
+                return False
+    return True
+
+
+@njit(cache=True)
+def _transpose(rows, start, nbr, n_owned, fstart, fnbr):
+    """The gather view of the half list: for each owned row i (indexed by row), every partner
+    and i itself, in canonical order: earlier partners, then i, then its own later partners."""
+    n = rows.shape[0]
+    fstart[:] = 0
+    for q in range(n):
+        i = rows[q]
+        for k in range(start[q], start[q + 1]):
+            j = nbr[k]
+            if j < n_owned:
+                fstart[j + 1] += 1
+        if i < n_owned:
+            fstart[i + 1] += start[q + 1] - start[q] + 1
+    for i in range(n_owned):
+        fstart[i + 1] += fstart[i]
+    fill = fstart[:-1].copy()
+    for q in range(n):  # canonical order: each row's earlier partners arrive in that order
+        i = rows[q]
+        if i < n_owned:
+            fnbr[fill[i]] = i
+            fill[i] += 1
+            for k in range(start[q], start[q + 1]):
+                fnbr[fill[i]] = nbr[k]
+                fill[i] += 1
+        for k in range(start[q], start[q + 1]):
+            j = nbr[k]
+            if j < n_owned:
+                fnbr[fill[j]] = i
+                fill[j] += 1
+
+
+@njit(inline="always")
+def later_split(start, nbr, pos, q, bound):
+    """The first pair k of row slot q whose partner lies at canonical position >= bound (a row's
+    partners are in canonical order, so those form a tail of its pairs)."""
+    k = start[q + 1]
+    while k > start[q] and pos[nbr[k - 1]] >= bound:
+        k -= 1
+    return k
+
+
+class GatherList:
+    """CSR neighbours of each owned row i, i itself included: ``nbr[start[i]:start[i + 1]]``."""
+
+    def __init__(self, start, nbr):
+        self.start, self.nbr = start, nbr
+
+    @property
+    def pairs(self) -> int:
+        return int(self.nbr.shape[0])
 
 
 class NeighbourList:
-    """CSR neighbours of the first ``n_query`` rows, in canonical order.
+    """The half neighbour list of every local row, in canonical order.
+
+    Row slot q holds the row at canonical position q (``order[q]``; ``pos`` is the inverse) and
+    lists, in canonical order, the partners at later positions: ``nbr[start[q]:start[q + 1]]``.
+    Each pair within reach appears once, so a pair kernel computes its shared terms once and
+    adds them to both rows. Pairs of two ghost rows are left out (no owned row needs them), and
+    so are pairs of two ``inert`` rows (wall particles, which never interact with each other).
+
+    Pair kernels take ``half`` = (order, pos, bounds, start, nbr): ``bounds`` cuts the canonical
+    positions into slabs, one per numba thread, with every pair inside one slab or between a
+    slab and the next (sph_mpi.physics explains the two-phase sums this allows).
 
     ``radius`` is a fixed interaction radius, or ``h`` (per row) with ``kappa`` gives the pair
     radius kappa max(h_i, h_j). One search buffer is kept from build to build (it is the largest
@@ -223,35 +334,75 @@ class NeighbourList:
     def __init__(self):
         self._start = np.zeros(1, np.int64)
         self._buf = np.zeros(0, np.int32)
+        self._flag = np.zeros(0, np.int8)
         self.start = self._start[:1]
         self.nbr = self._buf[:0]
+        self.order = np.zeros(0, np.int32)
+        self.pos = np.zeros(0, np.int32)
+        self.bounds = np.zeros(2, np.int64)
+        self.n_owned = 0
+        self._full = None
 
-    def build(self, grid: CellGrid, x, n_query: int, radius: float | None = None, h=None, kappa=None):
-        if self._start.shape[0] < n_query + 1:
-            self._start = np.empty(n_query + 1 + n_query // 8, np.int64)
-        start = self._start[: n_query + 1]
+    def build(self, grid: CellGrid, x, n_owned: int, radius: float | None = None, h=None, kappa=None,
+              inert=None, slabs: int = 1):
+        n = grid.rows.shape[0]
+        if self._start.shape[0] < n + 1:
+            self._start = np.empty(n + 1 + n // 8, np.int64)
+        start = self._start[: n + 1]
+        if self._flag.shape[0] < n:
+            self._flag = np.empty(n + n // 8, np.int8)
+        flag = self._flag[:n]
+        _row_flags(n, n_owned, np.zeros(0, np.bool_) if inert is None else inert[:n], flag)
         if self._buf.shape[0] == 0:
-            self._buf = np.empty(32 * max(n_query, 1), np.int32)
+            self._buf = np.empty(16 * max(n, 1), np.int32)
         elif self._buf.shape[0] > 1.3 * self.pairs + 8192:  # shrink to the pairs plus a margin
             self._buf = np.empty(int(1.05 * self.pairs) + 4096, np.int32)
+        dim = x.shape[1]
         while True:
             if h is None:
-                k = _neighbours_fixed(x, grid.x_sorted, x.shape[1], n_query, grid.cell_of, grid.cell_start,
-                                      grid.rows, grid.stencil, grid.span, float(radius), start, self._buf)
+                k = _half_fixed(grid.x_sorted, dim, grid.cell_of, grid.cell_start, grid.rows, grid.stencil,
+                                grid.span, flag, float(radius), start, self._buf)
             else:
-                k = _neighbours_variable(x, grid.x_sorted, x.shape[1], h, float(kappa), n_query, grid.cell_of,
-                                         grid.cell_start, grid.rows, grid.stencil, grid.span, start, self._buf)
+                k = _half_variable(grid.x_sorted, dim, h, float(kappa), grid.cell_of, grid.cell_start, grid.rows,
+                                   grid.stencil, grid.span, flag, start, self._buf)
             if k >= 0:
                 break
             self._buf = np.empty(int(1.2 * self._buf.shape[0]) + 4096, np.int32)
         # (the branch-free search stores every candidate of a stencil range before deciding, so
         # the buffer keeps room for one such range beyond the pairs)
         self.start, self.nbr = start, self._buf[:k]
+        self.order, self.pos, self.n_owned = grid.rows, grid.pos, n_owned
+        self.bounds = self._slab_bounds(n, slabs)
+        self._full = None
         return self
+
+    def _slab_bounds(self, n: int, slabs: int):
+        """As many slabs as asked for (threads), fewer if a rank is too thin for them."""
+        while slabs > 1:
+            bounds = np.linspace(0, n, slabs + 1).astype(np.int64)
+            if _slabs_are_valid(self.start, self.nbr, self.pos, bounds):
+                return bounds
+            slabs //= 2
+        return np.array([0, n], np.int64)
+
+    @property
+    def half(self):
+        return self.order, self.pos, self.bounds, self.start, self.nbr
 
     @property
     def pairs(self) -> int:
         return int(self.nbr.shape[0])
+
+    def full(self) -> GatherList:
+        """The gather view (built once per search, for the kernels that need every neighbour of
+        a row in one place: per-particle iterations, the operators of :mod:`sph_mpi.operators`)."""
+        if self._full is None:
+            fstart = np.empty(self.n_owned + 1, np.int64)
+            # each owned row: itself plus its partners; a pair with two owned rows counts twice
+            fnbr = np.empty(self.n_owned + 2 * self.pairs, np.int32)
+            _transpose(self.order, self.start, self.nbr, self.n_owned, fstart, fnbr)
+            self._full = GatherList(fstart, fnbr[: fstart[-1]])
+        return self._full
 
 
 def brute_force_neighbours(x, n_query, radius):

@@ -17,7 +17,8 @@ sign is explicit. ``corrected=True`` multiplies the difference gradient and dive
 inverse of L_i = - sum_j V_j r_ij (x) grad_i W_ij (Bonet & Lok 1999), which makes them exact
 for linear fields at any particle, near a free surface too.
 
-All functions take the query rows [0, n) of a :class:`~sph_mpi.neighbours.NeighbourList`.
+All functions compute the owned rows [0, n_owned) of a :class:`~sph_mpi.neighbours.NeighbourList`,
+from its gather view (:meth:`~sph_mpi.neighbours.NeighbourList.full`).
 """
 
 from __future__ import annotations
@@ -196,15 +197,20 @@ def _hessian(x, m, rho, a, start, nbr, code, dim, sigma, h, out):
                 out[i, p, p] -= c
 
 
+def _gather(nl):
+    full = nl.full()  # every neighbour of a row in one place, in canonical order
+    return full.start, full.nbr
+
+
 def _args(kernel: Kernel, nl, x, m, rho, h):
     return (np.ascontiguousarray(x, dtype=np.float64), np.ascontiguousarray(m, dtype=np.float64),
-            np.ascontiguousarray(rho, dtype=np.float64)), (nl.start, nl.nbr, kernel.code, kernel.dim,
+            np.ascontiguousarray(rho, dtype=np.float64)), (*_gather(nl), kernel.code, kernel.dim,
                                                            kernel.sigma, float(h))
 
 
 def interpolate(kernel, nl, x, m, rho, a, h, n=None):
     """A_i = sum_j V_j A_j W_ij for the first n rows (default: every query row of ``nl``)."""
-    n = len(nl.start) - 1 if n is None else n
+    n = nl.n_owned if n is None else n
     (x, m, rho), k = _args(kernel, nl, x, m, rho, h)
     out = np.empty(n)
     _interpolate(x, m, rho, np.ascontiguousarray(a, dtype=np.float64), *k, out)
@@ -213,7 +219,7 @@ def interpolate(kernel, nl, x, m, rho, a, h, n=None):
 
 def correction_matrices(kernel, nl, x, m, rho, h):
     """Inverse of L_i = - sum_j V_j r_ij (x) grad_i W_ij, shape (n, d, d)."""
-    n = len(nl.start) - 1
+    n = nl.n_owned
     (x, m, rho), k = _args(kernel, nl, x, m, rho, h)
     out = np.empty((n, kernel.dim, kernel.dim))
     _correction_matrix(x, m, rho, *k, out)
@@ -222,7 +228,7 @@ def correction_matrices(kernel, nl, x, m, rho, h):
 
 def gradient(kernel, nl, x, m, rho, a, h, form="difference", corrected=False):
     """grad A for a scalar field: ``form`` 'difference' or 'symmetric' (see the module docstring)."""
-    n = len(nl.start) - 1
+    n = nl.n_owned
     (x, m, rho), k = _args(kernel, nl, x, m, rho, h)
     a = np.ascontiguousarray(a, dtype=np.float64)
     out = np.empty((n, kernel.dim))
@@ -241,7 +247,7 @@ def gradient(kernel, nl, x, m, rho, a, h, form="difference", corrected=False):
 
 def divergence(kernel, nl, x, m, rho, a, h, form="difference", corrected=False):
     """div A for a vector field of shape (rows, dim)."""
-    n = len(nl.start) - 1
+    n = nl.n_owned
     (x, m, rho), k = _args(kernel, nl, x, m, rho, h)
     a = np.ascontiguousarray(a, dtype=np.float64)
     out = np.empty(n)
@@ -262,7 +268,7 @@ def divergence(kernel, nl, x, m, rho, a, h, form="difference", corrected=False):
 
 def laplacian(kernel, nl, x, m, rho, a, h):
     """lap A_i = 2 sum_j V_j A_ij / r_ij grad_i W_ij . e_ij."""
-    n = len(nl.start) - 1
+    n = nl.n_owned
     (x, m, rho), k = _args(kernel, nl, x, m, rho, h)
     out = np.empty(n)
     _laplacian(x, m, rho, np.ascontiguousarray(a, dtype=np.float64), *k, out)
@@ -271,7 +277,7 @@ def laplacian(kernel, nl, x, m, rho, a, h):
 
 def hessian(kernel, nl, x, m, rho, a, h):
     """The (d + 2) form of the Hessian, shape (rows, dim, dim)."""
-    n = len(nl.start) - 1
+    n = nl.n_owned
     (x, m, rho), k = _args(kernel, nl, x, m, rho, h)
     out = np.empty((n, kernel.dim, kernel.dim))
     _hessian(x, m, rho, np.ascontiguousarray(a, dtype=np.float64), *k, out)

@@ -27,7 +27,8 @@ EOS_CODES = {"linear": wcsph.EOS_LINEAR, "tait": wcsph.EOS_TAIT}
 
 @dataclass
 class StepData:
-    """What a stage sees: the state, the neighbour list of the owned rows, and the step."""
+    """What a stage sees: the state, the neighbour list (its half list, and the gather view of
+    the owned rows on demand), and the step."""
 
     state: object
     nl: object
@@ -71,7 +72,7 @@ class DensitySummation(_KernelStage):
 
     def run(self, s):
         st = s.state
-        wcsph.density_summation(st["x"], st["m"], st["kind"], s.nl.start, s.nl.nbr, *self.kargs, s.n, st["rho"])
+        wcsph.density_summation(st["x"], st["m"], st["kind"], s.nl.half, *self.kargs, s.n, st["rho"])
 
 
 class Continuity(_KernelStage):
@@ -95,8 +96,8 @@ class Continuity(_KernelStage):
     def run(self, s):
         st = s.state
         rhon = st["rhon"] if self.number_density else st["drho"]  # unused without the flag
-        wcsph.continuity(st["x"], st["v"], st["m"], st["rho"], st["kind"], s.nl.start, s.nl.nbr, *self.kargs,
-                         s.n, self.delta, self.c0, self.rho0, self.g, st["drho"], self.number_density, rhon)
+        wcsph.continuity(st["x"], st["v"], st["m"], st["rho"], st["kind"], s.nl.half, *self.kargs, s.n,
+                         self.delta, self.c0, self.rho0, self.g, st["drho"], self.number_density, rhon)
 
 
 class CloseDensity(Stage):
@@ -148,8 +149,8 @@ class WallState(_KernelStage):
 
     def run(self, s):
         st = s.state
-        wcsph.wall_state(st["x"], st["v"], st["rho"], st["p"], st["kind"], s.nl.start, s.nl.nbr, *self.kargs,
-                         s.n, self.g, self.code, self.rho0, self.c0, self.gamma, self.pb, self.no_slip, st["vw"])
+        wcsph.wall_state(st["x"], st["v"], st["rho"], st["p"], st["kind"], s.nl.half, *self.kargs, s.n,
+                         self.g, self.code, self.rho0, self.c0, self.gamma, self.pb, self.no_slip, st["vw"])
 
 
 class Momentum(_KernelStage):
@@ -183,8 +184,8 @@ class Momentum(_KernelStage):
             self._prho2, self._irho = np.empty(rows + rows // 8), np.empty(rows + rows // 8)
         wcsph.pressure_over_density2(st["rho"], st["p"], rows, self._prho2, self._irho)
         vw = st["vw"] if self.walls else st["v"]  # no walls: the kernel never reads it
-        wcsph.momentum(st["x"], st["v"], vw, st["m"], st["rho"], self._prho2, self._irho, st["kind"], s.nl.start,
-                       s.nl.nbr, *self.kargs, s.n, self.alpha, self.beta, self.c0, self.nu, self.wall_viscous,
+        wcsph.momentum(st["x"], st["v"], vw, st["m"], st["rho"], self._prho2, self._irho, st["kind"], s.nl.half,
+                       *self.kargs, s.n, self.alpha, self.beta, self.c0, self.nu, self.wall_viscous,
                        self.g, st["a"])
 
 
@@ -199,7 +200,7 @@ class NumberDensity(_KernelStage):
 
     def run(self, s):
         st = s.state
-        tvf.number_density(st["x"], st["m"], st["kind"], s.nl.start, s.nl.nbr, *self.kargs, s.n, st["rho"])
+        tvf.number_density(st["x"], st["m"], st["kind"], s.nl.half, *self.kargs, s.n, st["rho"])
 
 
 class MomentumTVF(_KernelStage):
@@ -217,6 +218,7 @@ class MomentumTVF(_KernelStage):
         self.volume = volume  # the density that gives particle volumes V = m / rho
         self.gathers = ("x", "v", "vt", "m", volume, "p", "kind") + (("vw",) if walls else ())
         self._v2 = np.zeros(0)  # per-row V^2: scratch
+        self._pavg = np.zeros((0, 2))  # per-row neighbour-mean pressure (and its count): scratch
 
     def describe(self):
         return (f"momentum_tvf: pressure{' - neighbour average (BQL 2009)' if self.subtract_average else ''}, "
@@ -229,9 +231,14 @@ class MomentumTVF(_KernelStage):
         if self._v2.shape[0] < st.n_total:
             self._v2 = np.empty(st.n_total + st.n_total // 8)
         tvf.volume_squared(st["m"], st[self.volume], st.n_total, self._v2)
-        tvf.momentum_tvf(st["x"], st["v"], st["vt"], vw, st["m"], st[self.volume], self._v2, st["p"], st["kind"], s.nl.start,
-                         s.nl.nbr, *self.kargs, s.n, self.nu, self.pb, self.wall_viscous, self.subtract_average,
-                         self.g, st["a"], st["at"])
+        if self.subtract_average:
+            if self._pavg.shape[0] < st.n_total:
+                self._pavg = np.empty((st.n_total + st.n_total // 8, 2))
+            # on every row: a pair's term for row j uses j's own average
+            tvf.neighbour_mean_pressure(st["p"], s.nl.half, st.n_total, self._pavg)
+        tvf.momentum_tvf(st["x"], st["v"], st["vt"], vw, st["m"], st[self.volume], self._v2, st["p"], self._pavg,
+                         st["kind"], s.nl.half, *self.kargs, s.n, self.nu, self.pb, self.wall_viscous,
+                         self.subtract_average, self.g, st["a"], st["at"])
 
 
 class ParticleShifting(_KernelStage):
@@ -244,6 +251,7 @@ class ParticleShifting(_KernelStage):
         super().__init__(kernel, h)
         self.dx, self.A, self.R, self.surface = float(dx), spec["coefficient"], spec["anti_clumping"], \
             spec["surface_threshold"]
+        self._acc = np.zeros((0, 7))  # per-row sums: scratch
 
     def describe(self):
         return (f"particle_shifting (Lind 2012; A {self.A:g}, R {self.R:g}, free surface below "
@@ -251,8 +259,10 @@ class ParticleShifting(_KernelStage):
 
     def run(self, s):
         st = s.state
-        shifting.shifting_velocity(st["x"], st["v"], st["m"], st["rho"], st["kind"], s.nl.start, s.nl.nbr,
-                                   *self.kargs, s.n, self.dx, self.A, self.R, self.surface, st["vs"])
+        if self._acc.shape[0] < st.n_total:
+            self._acc = np.empty((st.n_total + st.n_total // 8, 7))
+        shifting.shifting_velocity(st["x"], st["v"], st["m"], st["rho"], st["kind"], s.nl.half, *self.kargs, s.n,
+                                   self.dx, self.A, self.R, self.surface, self._acc, st["vs"])
 
 
 class DensityAndSmoothingLength(_KernelStage):
@@ -281,8 +291,9 @@ class DensityAndSmoothingLength(_KernelStage):
         st = s.state
         if self._flag.shape[0] < s.n:
             self._flag = np.zeros(2 * s.n, np.int8)
-        gas.density_and_h(st["x"], st["vp"], st["m"], st["h"], st["kind"], s.nl.start, s.nl.nbr, self.k.code,
-                          self.k.dim, self.k.sigma, s.n, self.eta, self.reach, 1e-8, 50, st["rho"], st["omega"],
+        # a per-particle Newton iteration: it needs each row's neighbours in one place (the gather view)
+        full = s.nl.full()
+        gas.density_and_h(st["x"], st["vp"], st["m"], st["h"], st["kind"], full.start, full.nbr, self.k.code, self.k.dim, self.k.sigma, s.n, self.eta, self.reach, 1e-8, 50, st["rho"], st["omega"],
                           st["divv"], st["curlv"], self._flag)
         self._n = s.n
 
@@ -340,8 +351,7 @@ class GasForces(Stage):
     def run(self, s):
         st = s.state
         gas.gas_forces(st["x"], st["vp"], st["m"], st["rho"], st["p"], st["cs"], st["h"], st["omega"], st["up"],
-                       st["alpha"], st["kind"], s.nl.start, s.nl.nbr, self.k.code, self.k.dim, self.k.sigma, s.n,
-                       self.alpha_u, st["a"], st["du"], st["vsig"])
+                       st["alpha"], st["kind"], s.nl.half, self.k.code, self.k.dim, self.k.sigma, s.n, self.alpha_u, st["a"], st["du"], st["vsig"])
 
 
 @dataclass
@@ -366,6 +376,9 @@ class Scheme:
     transport: bool = False         # advect with v~ = v + a_b dt/2 (Adami 2013) instead of v
     shifting: bool = False          # add the shifting velocity v_s at the drift (Lind 2012)
     variable_h: bool = False        # per-particle h: the neighbour reach follows max h
+    # rows of this kind never interact with each other (dummy wall particles): the neighbour
+    # list leaves their pairs out
+    inert_kind: int | None = None
     gamma: float = 0.0
     # (predicted, quantity, rate): after the drift, predicted = quantity + rate dt/2, so that the
     # stages see v and u at the new time (Springel 2005): the gas's p dV work and viscous
@@ -522,7 +535,8 @@ def build_scheme(case: dict) -> Scheme:
     scheme = Scheme(dim=dim, kernel=kernel, h=h, dx=dx, radius=kernel.support(h), c0=eos["c0"],
                     nu=visc["nu"], cfl=case["time"]["cfl"], dt_fixed=case["time"]["dt"], fields=fields,
                     conserved=conserved, kicks=kicks, closes=closes, stages=stages, has_walls=has_walls,
-                    transport=transport, shifting="shifting" in ph, builders=builders)
+                    transport=transport, shifting="shifting" in ph, builders=builders,
+                    inert_kind=WALL if has_walls else None)
     # Whatever the step writes before the exchange point and reads after it must travel with
     # the particles through migration and re-sorting, or it would be read from the wrong rows.
     before = {q for q, _ in kicks} | ({"vt"} if transport else set()) | {"x"}

@@ -37,6 +37,7 @@ from numba import njit, prange
 from ..fields import FLUID
 from ..kernels import shape, shape_slope
 from ..specialise import by_dimension
+from .pairs import later_split
 
 
 @njit(inline="always")
@@ -167,67 +168,91 @@ def balsara(divv, curlv, cs, h, kind, n, alpha, switch, out):
 
 
 @njit(inline="always")
-def _gas_forces(x, v, m, rho, p, cs, h, omega, u, alpha, kind, start, nbr, code, dim, sigma, n,
+def _gas_pair(x, v, m, rho, p, cs, h, omega, u, alpha, kind, i, j, code, dim, sigma, alpha_u):
+    """One pair's terms: (a_i along r_ij, du_i, a_j along r_ij, du_j, signal speed); the
+    accelerations are coefficients of r_ij (a_i = c_i r_ij), zero for a row that is not fluid."""
+    r2 = 0.0
+    for d in range(dim):
+        dd = x[i, d] - x[j, d]
+        r2 += dd * dd
+    if r2 == 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0
+    r = np.sqrt(r2)
+    hi = h[i]
+    hj = h[j]
+    # e_ij . grad_i W at each smoothing length (zero beyond each support)
+    gi = sigma / hi ** (dim + 1) * shape_slope(code, dim, r / hi)
+    gj = sigma / hj ** (dim + 1) * shape_slope(code, dim, r / hj)
+    if gi == 0.0 and gj == 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0  # beyond both supports: the list reaches further than the kernels do
+    gbar = 0.5 * (gi + gj)
+    w = 0.0  # v_ij . e_ij (= v_ji . e_ji)
+    for d in range(dim):
+        w += (v[i, d] - v[j, d]) * (x[i, d] - x[j, d])
+    w /= r
+    pr_i = p[i] / (omega[i] * rho[i] * rho[i])
+    pr_j = p[j] / (omega[j] * rho[j] * rho[j])
+    bracket = pr_i * gi + pr_j * gj   # times m e_ij: the pressure force
+    du_i = pr_i * w * gi
+    du_j = pr_j * w * gj
+    sig = cs[i] + cs[j] - 3.0 * (w if w < 0.0 else 0.0)
+    rhobar = 0.5 * (rho[i] + rho[j])
+    if w < 0.0:
+        pi_ij = -0.25 * (alpha[i] + alpha[j]) * sig * w / rhobar
+        bracket += pi_ij * gbar
+        du_i += 0.5 * pi_ij * w * gbar
+        du_j += 0.5 * pi_ij * w * gbar
+    if alpha_u > 0.0:
+        cond = alpha_u * np.sqrt(abs(p[i] - p[j]) / rhobar) * (u[i] - u[j]) / rhobar * gbar
+        du_i += cond
+        du_j -= cond
+    e = bracket / r
+    mi = m[i] if kind[j] == FLUID else 0.0
+    mj = m[j] if kind[i] == FLUID else 0.0
+    return -mj * e, mj * du_i, mi * e, mi * du_j, sig
+
+
+@njit(inline="always")
+def _add_gas_terms(x, i, j, dim, row, c, dui, sig, a, du, vsig):
+    for d in range(dim):
+        a[row, d] += c * (x[i, d] - x[j, d])
+    du[row] += dui
+    if sig > vsig[row]:
+        vsig[row] = sig
+
+
+@njit(inline="always")
+def _gas_forces(x, v, m, rho, p, cs, h, omega, u, alpha, kind, half, code, dim, sigma, n,
                 alpha_u, a, du, vsig):
-    for i in prange(n):
-        if kind[i] != FLUID:
-            continue
-        hi = h[i]
-        fac_i = sigma / hi ** (dim + 1)
-        inv_hi = 1.0 / hi
-        pr_i = p[i] / (omega[i] * rho[i] * rho[i])
-        a0 = 0.0
-        a1 = 0.0
-        a2 = 0.0
-        dui = 0.0
-        vs_max = cs[i]
-        for k in range(start[i], start[i + 1]):
-            j = nbr[k]
-            r2 = 0.0
-            for d in range(dim):
-                dd = x[i, d] - x[j, d]
-                r2 += dd * dd
-            if r2 == 0.0:
-                continue
-            r = np.sqrt(r2)
-            hj = h[j]
-            # e_ij . grad_i W at each smoothing length (zero beyond each support)
-            gi = fac_i * shape_slope(code, dim, r * inv_hi)
-            gj = sigma / hj ** (dim + 1) * shape_slope(code, dim, r / hj)
-            if gi == 0.0 and gj == 0.0:
-                continue  # beyond both supports: the list reaches further than the kernels do
-            gbar = 0.5 * (gi + gj)
-            w = 0.0  # v_ij . e_ij
-            for d in range(dim):
-                w += (v[i, d] - v[j, d]) * (x[i, d] - x[j, d])
-            w /= r
-            pr_j = p[j] / (omega[j] * rho[j] * rho[j])
-            coef = -m[j] * (pr_i * gi + pr_j * gj)   # times e_ij: the pressure force
-            dui += pr_i * m[j] * w * gi
-            sig = cs[i] + cs[j] - 3.0 * (w if w < 0.0 else 0.0)
-            if sig > vs_max:
-                vs_max = sig
-            rhobar = 0.5 * (rho[i] + rho[j])
-            if w < 0.0:
-                pi_ij = -0.25 * (alpha[i] + alpha[j]) * sig * w / rhobar
-                coef -= m[j] * pi_ij * gbar
-                dui += 0.5 * m[j] * pi_ij * w * gbar
-            if alpha_u > 0.0:
-                vu = np.sqrt(abs(p[i] - p[j]) / rhobar)
-                dui += m[j] * alpha_u * vu * (u[i] - u[j]) / rhobar * gbar
-            e = coef / r
-            a0 += e * (x[i, 0] - x[j, 0])
-            if dim > 1:
-                a1 += e * (x[i, 1] - x[j, 1])
-            if dim > 2:
-                a2 += e * (x[i, 2] - x[j, 2])
-        a[i, 0] = a0
-        if dim > 1:
-            a[i, 1] = a1
-        if dim > 2:
-            a[i, 2] = a2
-        du[i] = dui
-        vsig[i] = vs_max
+    """dv/dt, du/dt and v_sig of fluid rows (the module docstring's equations); the half list is
+    walked in the two phases of :mod:`.pairs`."""
+    order, pos, bounds, start, nbr = half
+    for i in prange(order.shape[0]):
+        for d in range(dim):
+            a[i, d] = 0.0
+        du[i] = 0.0
+        vsig[i] = cs[i]
+    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
+                j = nbr[k]
+                _, _, cj, duj, sig = _gas_pair(x, v, m, rho, p, cs, h, omega, u, alpha, kind, i, j, code, dim, sigma,
+                                               alpha_u)
+                _add_gas_terms(x, i, j, dim, j, cj, duj, sig, a, du, vsig)
+    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            split = later_split(start, nbr, pos, q, b)
+            for k in range(start[q], start[q + 1]):
+                j = nbr[k]
+                ci, dui, cj, duj, sig = _gas_pair(x, v, m, rho, p, cs, h, omega, u, alpha, kind, i, j, code, dim,
+                                                  sigma, alpha_u)
+                _add_gas_terms(x, i, j, dim, i, ci, dui, sig, a, du, vsig)
+                if k < split:  # a partner in the next slab got its terms in phase 1
+                    _add_gas_terms(x, i, j, dim, j, cj, duj, sig, a, du, vsig)
 
 
 @njit(cache=True)
@@ -263,12 +288,10 @@ def _density_and_h_variant(dim):
 
 def _gas_forces_variant(dim):
     @njit(cache=True, parallel=True)
-    def gas_forces_d(x, v, m, rho, p, cs, h, omega, u, alpha, kind, start, nbr, code, sigma, n, alpha_u, a, du,
-                     vsig):
-        _gas_forces(x, v, m, rho, p, cs, h, omega, u, alpha, kind, start, nbr, code, dim, sigma, n, alpha_u, a,
-                    du, vsig)
+    def gas_forces_d(x, v, m, rho, p, cs, h, omega, u, alpha, kind, half, code, sigma, n, alpha_u, a, du, vsig):
+        _gas_forces(x, v, m, rho, p, cs, h, omega, u, alpha, kind, half, code, dim, sigma, n, alpha_u, a, du, vsig)
     return gas_forces_d
 
 
 density_and_h = by_dimension(_density_and_h, _density_and_h_variant, 8)
-gas_forces = by_dimension(_gas_forces, _gas_forces_variant, 14)
+gas_forces = by_dimension(_gas_forces, _gas_forces_variant, 13)

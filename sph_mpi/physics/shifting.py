@@ -12,7 +12,8 @@ It is stored as a shifting velocity v_s = -A h |v_i| grad C_i, applied at the ne
 only the part tangent to the surface is kept (Lind 2012), the normal being the direction of the
 plain gradient sum_j V_j grad_i W_ij: shifting along it would pull the surface inwards. Particles with no neighbours worth the name (div r below a
 quarter of d: spray) are not shifted. Wall particles complete the kernel and are not shifted.
-The hydrodynamic fields are not corrected for the (small) displacement.
+The hydrodynamic fields are not corrected for the (small) displacement. The sums walk the half
+neighbour list in the two phases of :mod:`.pairs`.
 """
 
 from __future__ import annotations
@@ -22,50 +23,84 @@ from numba import njit, prange
 
 from ..fields import FLUID
 from ..kernels import shape, shape_slope
+from .pairs import later_split
+
+
+@njit(inline="always")
+def _shift_pair(x, m, rho, kind, i, j, code, dim, fac_w, fac_g, inv_h, R, w_dx):
+    """A pair's shared factors: the anti-clumping factor 1 + R (W_ij / W(dx))^4, the plain
+    terms V_j grad_i W_ij / r_ij of i and V_i grad_j W_ji / r_ji of j (zero for a row that is
+    not fluid), and r_ij^2."""
+    r2 = 0.0
+    for d in range(dim):
+        dd = x[i, d] - x[j, d]
+        r2 += dd * dd
+    if r2 == 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    r = np.sqrt(r2)
+    q = r * inv_h
+    gw = fac_g * shape_slope(code, dim, q) / r  # grad_i W_ij = gw r_ij
+    ratio = fac_w * shape(code, dim, q) / w_dx
+    clump = 1.0 + R * ratio * ratio * ratio * ratio
+    plain_i = m[j] / rho[j] * gw if kind[i] == FLUID else 0.0
+    plain_j = m[i] / rho[i] * gw if kind[j] == FLUID else 0.0
+    return clump, plain_i, plain_j, r2
+
+
+@njit(inline="always")
+def _add_shift(acc, x, i, j, row, plain, clump, r2, sign, dim):
+    """acc[row] += the pair's terms: (grad C with anti-clumping, plain grad C, div r) along
+    sign r_ij (+1 for row i, -1 for row j)."""
+    for d in range(dim):
+        dd = sign * (x[i, d] - x[j, d])
+        acc[row, d] += plain * clump * dd
+        acc[row, 3 + d] += plain * dd
+    acc[row, 6] -= plain * r2
 
 
 @njit(cache=True, parallel=True)
-def shifting_velocity(x, v, m, rho, kind, start, nbr, code, dim, sigma, h, n, dx, A, R, surface, vs):
+def shifting_velocity(x, v, m, rho, kind, half, code, dim, sigma, h, n, dx, A, R, surface, acc, vs):
+    """v_s of fluid rows [0, n); ``acc`` (rows, 7) is scratch for the sums."""
+    order, pos, bounds, start, nbr = half
     fac_w = sigma / h**dim
     fac_g = sigma / h ** (dim + 1)
     inv_h = 1.0 / h
     w_dx = fac_w * shape(code, dim, dx * inv_h)
+    for i in prange(order.shape[0]):
+        for c in range(7):
+            acc[i, c] = 0.0
+    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
+                j = nbr[k]
+                clump, _, plain_j, r2 = _shift_pair(x, m, rho, kind, i, j, code, dim, fac_w, fac_g, inv_h, R, w_dx)
+                _add_shift(acc, x, i, j, j, plain_j, clump, r2, -1.0, dim)
+    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            split = later_split(start, nbr, pos, q, b)
+            for k in range(start[q], start[q + 1]):
+                j = nbr[k]
+                clump, plain_i, plain_j, r2 = _shift_pair(x, m, rho, kind, i, j, code, dim, fac_w, fac_g, inv_h,
+                                                          R, w_dx)
+                _add_shift(acc, x, i, j, i, plain_i, clump, r2, 1.0, dim)
+                if k < split:  # a partner in the next slab got its terms in phase 1
+                    _add_shift(acc, x, i, j, j, plain_j, clump, r2, -1.0, dim)
     for i in prange(n):
         for d in range(dim):
             vs[i, d] = 0.0
         if kind[i] != FLUID:
             continue
-        g0 = 0.0  # grad C with the anti-clumping term: what the particle is shifted down
-        g1 = 0.0
-        g2 = 0.0
-        c0 = 0.0  # plain grad C: its direction is the surface normal
-        c1 = 0.0
-        c2 = 0.0
-        divr = 0.0
-        for k in range(start[i], start[i + 1]):
-            j = nbr[k]
-            r2 = 0.0
-            for d in range(dim):
-                dd = x[i, d] - x[j, d]
-                r2 += dd * dd
-            if r2 == 0.0:
-                continue
-            r = np.sqrt(r2)
-            q = r * inv_h
-            gw = fac_g * shape_slope(code, dim, q) / r  # grad_i W_ij = gw r_ij
-            vj = m[j] / rho[j]
-            ratio = fac_w * shape(code, dim, q) / w_dx
-            plain = vj * gw
-            c = plain * (1.0 + R * ratio * ratio * ratio * ratio)
-            g0 += c * (x[i, 0] - x[j, 0])
-            c0 += plain * (x[i, 0] - x[j, 0])
-            if dim > 1:
-                g1 += c * (x[i, 1] - x[j, 1])
-                c1 += plain * (x[i, 1] - x[j, 1])
-            if dim > 2:
-                g2 += c * (x[i, 2] - x[j, 2])
-                c2 += plain * (x[i, 2] - x[j, 2])
-            divr -= plain * r2
+        g0 = acc[i, 0]  # grad C with the anti-clumping term: what the particle is shifted down
+        g1 = acc[i, 1] if dim > 1 else 0.0
+        g2 = acc[i, 2] if dim > 2 else 0.0
+        c0 = acc[i, 3]  # plain grad C: its direction is the surface normal
+        c1 = acc[i, 4] if dim > 1 else 0.0
+        c2 = acc[i, 5] if dim > 2 else 0.0
+        divr = acc[i, 6]
         if divr < 0.25 * dim:
             continue  # spray: leave it alone
         if divr < surface * dim:

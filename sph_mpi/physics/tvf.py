@@ -13,7 +13,8 @@ extra stress A = rho v (x) (v~ - v) that this difference creates:
 
 Time stepping (their section 3.4): v += a dt/2; v~ = v + a_b dt/2; x += v~ dt; forces; v += a dt/2.
 Wall neighbours (Adami 2012 dummy particles) enter with their extrapolated pressure and, for
-the viscous term, their wall velocity; they carry no A.
+the viscous term, their wall velocity; they carry no A. The pair kernels walk the half list
+in two phases, as described in :mod:`sph_mpi.physics.wcsph`.
 """
 
 from __future__ import annotations
@@ -24,24 +25,81 @@ from numba import njit, prange
 from ..fields import FLUID
 from ..kernels import shape, shape_slope
 from ..specialise import by_dimension
+from .pairs import add_vector, later_split, separation, shape_of_pair
 
 
 @njit(cache=True, parallel=True)
-def number_density(x, m, kind, start, nbr, code, dim, sigma, h, n, rho):
-    """rho_i = m_i sum_j W_ij on fluid rows: the density of the particle arrangement itself."""
+def number_density(x, m, kind, half, code, dim, sigma, h, n, rho):
+    """rho_i = m_i sum_j W_ij on fluid rows (i itself included): the density of the particle
+    arrangement itself."""
+    order, pos, bounds, start, nbr = half
+    inv_h = 1.0 / h
+    w0 = shape(code, dim, 0.0)
+    for i in prange(order.shape[0]):
+        if kind[i] == FLUID:
+            rho[i] = w0
+    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
+                j = nbr[k]
+                if kind[j] == FLUID:
+                    rho[j] += shape_of_pair(x, i, j, code, dim, inv_h)
+    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            split = later_split(start, nbr, pos, q, b)
+            s = rho[i]
+            for k in range(start[q], start[q + 1]):
+                j = nbr[k]
+                w = shape_of_pair(x, i, j, code, dim, inv_h)
+                s += w
+                if k < split and kind[j] == FLUID:
+                    rho[j] += w
+            if kind[i] == FLUID:
+                rho[i] = s
     fac = sigma / h**dim
     for i in prange(n):
-        if kind[i] != FLUID:
-            continue
-        s = 0.0
-        for k in range(start[i], start[i + 1]):
-            j = nbr[k]
-            r2 = 0.0
-            for d in range(dim):
-                dx = x[i, d] - x[j, d]
-                r2 += dx * dx
-            s += shape(code, dim, np.sqrt(r2) / h)
-        rho[i] = m[i] * fac * s
+        if kind[i] == FLUID:
+            rho[i] *= m[i] * fac
+
+
+@njit(cache=True, parallel=True)
+def neighbour_mean_pressure(p, half, n, out):
+    """out_i = mean of p over i and its neighbours (rows [0, n)); ``out`` (rows, 2) is also the
+    scratch of the sum and the count."""
+    order, pos, bounds, start, nbr = half
+    for i in prange(order.shape[0]):
+        out[i, 0] = p[i]
+        out[i, 1] = 1.0
+    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
+                j = nbr[k]
+                out[j, 0] += p[i]
+                out[j, 1] += 1.0
+    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            split = later_split(start, nbr, pos, q, b)
+            s = out[i, 0]
+            c = out[i, 1]
+            for k in range(start[q], start[q + 1]):
+                j = nbr[k]
+                s += p[j]
+                c += 1.0
+                if k < split:
+                    out[j, 0] += p[i]
+                    out[j, 1] += 1.0
+            out[i, 0] = s
+            out[i, 1] = c
+    for i in prange(n):
+        out[i, 0] /= out[i, 1]
 
 
 @njit(cache=True, parallel=True)
@@ -53,103 +111,141 @@ def volume_squared(m, rho, n, out):
 
 
 @njit(inline="always")
-def _momentum_tvf(x, v, vt, vw, m, rho, v2, p, kind, start, nbr, code, dim, sigma, h, n,
+def _a_dot_r(v, vt, rho_k, k, d0, d1, d2, dim):
+    """A_k . r_ij with A = rho v (x) (v~ - v): rho_k v_k ((v~_k - v_k) . r_ij)."""
+    u = (vt[k, 0] - v[k, 0]) * d0
+    if dim > 1:
+        u += (vt[k, 1] - v[k, 1]) * d1
+    if dim > 2:
+        u += (vt[k, 2] - v[k, 2]) * d2
+    u *= rho_k
+    return u * v[k, 0], u * v[k, 1] if dim > 1 else 0.0, u * v[k, 2] if dim > 2 else 0.0
+
+
+@njit(inline="always")
+def _tvf_pair(x, v, vt, vw, rho, v2, p, pavg, kind, i, j, code, dim, fac, inv_h, nu, p_background,
+              wall_viscous, subtract_average):
+    """One pair's terms: (m a, m a_b) of i, then of j, each (d0, d1, d2); zero for a row that is
+    not fluid. Divided by the row's mass at the end."""
+    d0, d1, d2, r2 = separation(x, i, j, dim)
+    if r2 == 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    fi = kind[i] == FLUID
+    fj = kind[j] == FLUID
+    r = np.sqrt(r2)
+    gw = fac * shape_slope(code, dim, r * inv_h) / r   # grad_i W_ij = gw r_ij; dW/dr / r = gw
+    vv = (v2[i] + v2[j]) * gw
+    rhoi = rho[i]
+    rhoj = rho[j]
+    inv = 1.0 / (rhoi + rhoj)
+    # -p~_ij as each row sees it (the neighbour average is the row's own)
+    pai = pavg[i, 0] if subtract_average else 0.0
+    paj = pavg[j, 0] if subtract_average else 0.0
+    f_i = -(rhoj * (p[i] - pai) + rhoi * (p[j] - pai)) * inv
+    f_j = -(rhoi * (p[j] - paj) + rhoj * (p[i] - paj)) * inv
+    # (A_i + A_j) . r_ij with A = rho v (x) (v~ - v): (A . r_ij)_d = rho v_d ((v~ - v) . r_ij);
+    # walls carry no A
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    if fi:
+        s0, s1, s2 = _a_dot_r(v, vt, rhoi, i, d0, d1, d2, dim)
+    if fj:
+        t0, t1, t2 = _a_dot_r(v, vt, rhoj, j, d0, d1, d2, dim)
+        s0 += t0
+        s1 += t1
+        s2 += t2
+    eta = 0.0
+    if nu > 0.0 and ((fi and fj) or wall_viscous):
+        eta = 2.0 * nu * rhoi * rhoj * inv
+    ui = v if fi else vw
+    uj = v if fj else vw
+    w0 = ui[i, 0] - uj[j, 0]
+    w1 = ui[i, 1] - uj[j, 1] if dim > 1 else 0.0
+    w2 = ui[i, 2] - uj[j, 2] if dim > 2 else 0.0
+    c0 = 0.5 * s0 + eta * w0  # the part common to both rows (j sees r_ji = -r_ij)
+    c1 = 0.5 * s1 + eta * w1
+    c2 = 0.5 * s2 + eta * w2
+    pb = -p_background * vv
+    ki = vv if fi else 0.0
+    kj = vv if fj else 0.0
+    bi = pb if fi else 0.0
+    bj = pb if fj else 0.0
+    return (ki * (f_i * d0 + c0), ki * (f_i * d1 + c1), ki * (f_i * d2 + c2), bi * d0, bi * d1, bi * d2,
+            -kj * (f_j * d0 + c0), -kj * (f_j * d1 + c1), -kj * (f_j * d2 + c2), -bj * d0, -bj * d1, -bj * d2)
+
+
+@njit(inline="always")
+def _momentum_tvf(x, v, vt, vw, m, rho, v2, p, pavg, kind, half, code, dim, sigma, h, n,
                   nu, p_background, wall_viscous, subtract_average, gravity, a, at):
     """dv/dt (into a) and the background-pressure acceleration (into at) of fluid rows.
 
     ``v2`` holds V_j^2 per row (:func:`volume_squared`). With ``subtract_average``, p~_ij uses
-    p - p_avg,i, p_avg,i being the mean pressure of i's neighbours (Basa, Quinlan & Lastiwka
-    2009, as in the EDAC scheme of Ramachandran & Puri 2019): a uniform pressure level then
-    exerts no force on a disordered arrangement. The pair force is no longer antisymmetric, so
-    momentum is conserved only to that error.
+    p - p_avg,i, p_avg,i being the mean pressure of i and its neighbours (``pavg``, from
+    :func:`neighbour_mean_pressure`; Basa, Quinlan & Lastiwka 2009, as in the EDAC scheme of
+    Ramachandran & Puri 2019): a uniform pressure level then exerts no force on a disordered
+    arrangement. The pair force is no longer antisymmetric, so momentum is conserved only to
+    that error.
     """
+    order, pos, bounds, start, nbr = half
     fac = sigma / h ** (dim + 1)
     inv_h = 1.0 / h
+    for i in prange(order.shape[0]):
+        for d in range(dim):
+            a[i, d] = 0.0
+            at[i, d] = 0.0
+    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
+                j = nbr[k]
+                _, _, _, _, _, _, aj0, aj1, aj2, bj0, bj1, bj2 = _tvf_pair(
+                    x, v, vt, vw, rho, v2, p, pavg, kind, i, j, code, dim, fac, inv_h, nu, p_background,
+                    wall_viscous, subtract_average)
+                add_vector(a, j, dim, aj0, aj1, aj2)
+                add_vector(at, j, dim, bj0, bj1, bj2)
+    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            split = later_split(start, nbr, pos, q, b)
+            # scalar accumulators: arrays would allocate per particle
+            a0 = a[i, 0]
+            a1 = a[i, 1] if dim > 1 else 0.0
+            a2 = a[i, 2] if dim > 2 else 0.0
+            b0 = at[i, 0]
+            b1 = at[i, 1] if dim > 1 else 0.0
+            b2 = at[i, 2] if dim > 2 else 0.0
+            for k in range(start[q], start[q + 1]):
+                j = nbr[k]
+                ai0, ai1, ai2, bi0, bi1, bi2, aj0, aj1, aj2, bj0, bj1, bj2 = _tvf_pair(
+                    x, v, vt, vw, rho, v2, p, pavg, kind, i, j, code, dim, fac, inv_h, nu, p_background,
+                    wall_viscous, subtract_average)
+                a0 += ai0
+                a1 += ai1
+                a2 += ai2
+                b0 += bi0
+                b1 += bi1
+                b2 += bi2
+                if k < split:  # a partner in the next slab got its terms in phase 1
+                    add_vector(a, j, dim, aj0, aj1, aj2)
+                    add_vector(at, j, dim, bj0, bj1, bj2)
+            a[i, 0] = a0
+            at[i, 0] = b0
+            if dim > 1:
+                a[i, 1] = a1
+                at[i, 1] = b1
+            if dim > 2:
+                a[i, 2] = a2
+                at[i, 2] = b2
     for i in prange(n):
         if kind[i] != FLUID:
             continue
-        pavg = 0.0
-        if subtract_average:
-            for k in range(start[i], start[i + 1]):
-                pavg += p[nbr[k]]
-            pavg /= start[i + 1] - start[i]
-        pi = p[i] - pavg
-        rhoi = rho[i]
-        # scalar components and accumulators: arrays would allocate per particle
-        xi0 = x[i, 0]
-        xi1 = x[i, 1] if dim > 1 else 0.0
-        xi2 = x[i, 2] if dim > 2 else 0.0
-        vi0 = v[i, 0]
-        vi1 = v[i, 1] if dim > 1 else 0.0
-        vi2 = v[i, 2] if dim > 2 else 0.0
-        ui0 = vt[i, 0] - vi0  # v~_i - v_i
-        ui1 = vt[i, 1] - vi1 if dim > 1 else 0.0
-        ui2 = vt[i, 2] - vi2 if dim > 2 else 0.0
-        a0 = 0.0
-        a1 = 0.0
-        a2 = 0.0
-        b0 = 0.0
-        b1 = 0.0
-        b2 = 0.0
-        for k in range(start[i], start[i + 1]):
-            j = nbr[k]
-            d0 = xi0 - x[j, 0]
-            r2 = d0 * d0
-            d1 = 0.0
-            d2 = 0.0
-            if dim > 1:
-                d1 = xi1 - x[j, 1]
-                r2 += d1 * d1
-            if dim > 2:
-                d2 = xi2 - x[j, 2]
-                r2 += d2 * d2
-            if r2 == 0.0:
-                continue
-            r = np.sqrt(r2)
-            gw = fac * shape_slope(code, dim, r * inv_h) / r   # grad_i W_ij = gw r_ij; dW/dr / r = gw
-            vv = (v2[i] + v2[j]) * gw
-            wall = kind[j] != FLUID
-            rhoj = rho[j]
-            inv = 1.0 / (rhoi + rhoj)
-            f = -(rhoj * pi + rhoi * (p[j] - pavg)) * inv  # -p~_ij
-            # (A_i + A_j)/2 . grad W: A = rho v (x) (v~ - v); (A . r_ij)_d = rho v_d ((v~ - v) . r_ij)
-            ai = rhoi * (ui0 * d0 + ui1 * d1 + ui2 * d2)
-            aj0 = 0.0
-            aj1 = 0.0
-            aj2 = 0.0
-            if not wall:
-                uj = (vt[j, 0] - v[j, 0]) * d0
-                if dim > 1:
-                    uj += (vt[j, 1] - v[j, 1]) * d1
-                if dim > 2:
-                    uj += (vt[j, 2] - v[j, 2]) * d2
-                uj *= rhoj
-                aj0 = uj * v[j, 0]
-                aj1 = uj * v[j, 1] if dim > 1 else 0.0
-                aj2 = uj * v[j, 2] if dim > 2 else 0.0
-            eta = 0.0
-            if nu > 0.0 and (not wall or wall_viscous):
-                eta = 2.0 * nu * rhoi * rhoj * inv
-            vv_src = vw if wall else v
-            w0 = vi0 - vv_src[j, 0]
-            w1 = vi1 - vv_src[j, 1] if dim > 1 else 0.0
-            w2 = vi2 - vv_src[j, 2] if dim > 2 else 0.0
-            a0 += vv * (f * d0 + 0.5 * (ai * vi0 + aj0) + eta * w0)
-            a1 += vv * (f * d1 + 0.5 * (ai * vi1 + aj1) + eta * w1)
-            a2 += vv * (f * d2 + 0.5 * (ai * vi2 + aj2) + eta * w2)
-            pb = -p_background * vv
-            b0 += pb * d0
-            b1 += pb * d1
-            b2 += pb * d2
         inv_m = 1.0 / m[i]
-        a[i, 0] = a0 * inv_m + gravity[0]
-        at[i, 0] = b0 * inv_m
-        if dim > 1:
-            a[i, 1] = a1 * inv_m + gravity[1]
-            at[i, 1] = b1 * inv_m
-        if dim > 2:
-            a[i, 2] = a2 * inv_m + gravity[2]
-            at[i, 2] = b2 * inv_m
+        for d in range(dim):
+            a[i, d] = a[i, d] * inv_m + gravity[d]
+            at[i, d] *= inv_m
 
 
 @njit(cache=True, parallel=True)
@@ -163,9 +259,9 @@ def transport_velocity(vt, v, at, kind, n, dt):
 
 def _momentum_tvf_variant(dim):
     @njit(cache=True, parallel=True)
-    def momentum_tvf_d(x, v, vt, vw, m, rho, v2, p, kind, start, nbr, code, sigma, h, n, nu, p_background,
+    def momentum_tvf_d(x, v, vt, vw, m, rho, v2, p, pavg, kind, half, code, sigma, h, n, nu, p_background,
                        wall_viscous, subtract_average, gravity, a, at):
-        _momentum_tvf(x, v, vt, vw, m, rho, v2, p, kind, start, nbr, code, dim, sigma, h, n, nu, p_background,
+        _momentum_tvf(x, v, vt, vw, m, rho, v2, p, pavg, kind, half, code, dim, sigma, h, n, nu, p_background,
                       wall_viscous, subtract_average, gravity, a, at)
     return momentum_tvf_d
 

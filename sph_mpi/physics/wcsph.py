@@ -1,10 +1,11 @@
 """Weakly compressible SPH: density, equation of state, momentum, and dummy-particle walls.
 
-Every function here is a numba kernel over arrays: rows [0, n) are written (owned rows), all
-rows are read (owned and ghost). Pair kernels walk the canonical CSR neighbour list
-(:mod:`sph_mpi.neighbours`), one particle i at a time, so each sum has a fixed order and the
-result is bitwise the same on any number of ranks. Notation: r_ij = r_i - r_j,
-grad_i W_ij = W'(r) r_ij / r, V_j = m_j / rho_j, eta^2 = 0.01 h^2.
+Every function here is a numba kernel over arrays. Pair kernels take the half neighbour list
+``half`` = (order, pos, bounds, start, nbr) of :class:`sph_mpi.neighbours.NeighbourList`, visit
+each pair once and add its terms to both rows, in the two phases of :mod:`.pairs`. Rows [0, n)
+(the owned rows) hold the results; ghost rows are left with partial sums. Notation:
+r_ij = r_i - r_j, grad_i W_ij = W'(r) r_ij / r = -grad_j W_ij, V_j = m_j / rho_j,
+eta^2 = 0.01 h^2.
 """
 
 from __future__ import annotations
@@ -15,30 +16,79 @@ from numba import njit, prange
 from ..fields import FLUID, WALL
 from ..kernels import shape, shape_slope
 from ..specialise import by_dimension
+from .pairs import add_vector, later_split, separation, shape_of_pair
 
 EOS_LINEAR, EOS_TAIT = 0, 1
 
 
 @njit(cache=True, parallel=True)
-def density_summation(x, m, kind, start, nbr, code, dim, sigma, h, n, rho):
-    """rho_i = sum_j m_j W_ij over every neighbour, walls included (fluid rows only)."""
+def density_summation(x, m, kind, half, code, dim, sigma, h, n, rho):
+    """rho_i = sum_j m_j W_ij over every neighbour, walls and i itself included (fluid rows)."""
+    order, pos, bounds, start, nbr = half
+    inv_h = 1.0 / h
+    w0 = shape(code, dim, 0.0)
+    for i in prange(order.shape[0]):
+        if kind[i] == FLUID:
+            rho[i] = m[i] * w0  # its own term first
+    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
+                j = nbr[k]
+                if kind[j] == FLUID:
+                    rho[j] += m[i] * shape_of_pair(x, i, j, code, dim, inv_h)
+    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            split = later_split(start, nbr, pos, q, b)
+            s = rho[i]
+            for k in range(start[q], start[q + 1]):
+                j = nbr[k]
+                w = shape_of_pair(x, i, j, code, dim, inv_h)
+                s += m[j] * w
+                if k < split and kind[j] == FLUID:
+                    rho[j] += m[i] * w
+            if kind[i] == FLUID:
+                rho[i] = s
     fac = sigma / h**dim
     for i in prange(n):
-        if kind[i] != FLUID:
-            continue
-        s = 0.0
-        for k in range(start[i], start[i + 1]):
-            j = nbr[k]
-            r2 = 0.0
-            for d in range(dim):
-                dx = x[i, d] - x[j, d]
-                r2 += dx * dx
-            s += m[j] * shape(code, dim, np.sqrt(r2) / h)
-        rho[i] = fac * s
+        if kind[i] == FLUID:
+            rho[i] *= fac
 
 
 @njit(inline="always")
-def _continuity(x, v, m, rho, kind, start, nbr, code, dim, sigma, h, n,
+def _continuity_pair(x, v, m, rho, kind, i, j, code, dim, fac, inv_h, eta2, dch, hydro, gravity):
+    """One pair's d rho/dt terms for i and for j (zero for a row that is not fluid), and W_ij / sigma_d h^-d."""
+    r2 = 0.0
+    vr = 0.0
+    gr = 0.0  # g . (r_j - r_i)
+    for d in range(dim):
+        dx = x[i, d] - x[j, d]
+        r2 += dx * dx
+        vr += (v[i, d] - v[j, d]) * dx
+        gr -= gravity[d] * dx
+    if r2 == 0.0:
+        return 0.0, 0.0, 0.0
+    r = np.sqrt(r2)
+    q = r * inv_h
+    dw = fac * shape_slope(code, dim, q)  # W'(r) < 0
+    vgw = vr * dw / r                     # v_ij . grad_i W_ij = v_ji . grad_j W_ji
+    fi = kind[i] == FLUID
+    fj = kind[j] == FLUID
+    ci = m[j] * vgw
+    cj = m[i] * vgw
+    if dch > 0.0 and fi and fj:
+        # (rho_j - rho_i - rho^H_ji) (r_ji . grad_i W_ij) / (r^2 + eta^2): antisymmetric in i, j
+        psi = 2.0 * dch * (rho[j] - rho[i] - hydro * gr) * (-r * dw) / (r2 + eta2)
+        ci += psi * (m[j] / rho[j])
+        cj -= psi * (m[i] / rho[i])
+    return (ci if fi else 0.0), (cj if fj else 0.0), shape(code, dim, q)
+
+
+@njit(inline="always")
+def _continuity(x, v, m, rho, kind, half, code, dim, sigma, h, n,
                 delta, c0, rho0, gravity, drho, with_number_density, rhon):
     """d rho_i / dt = sum_j m_j (v_i - v_j) . grad_i W_ij  [+ delta-SPH diffusion]  (fluid rows).
 
@@ -54,41 +104,54 @@ def _continuity(x, v, m, rho, kind, start, nbr, code, dim, sigma, h, n,
     With ``with_number_density`` the same pass also gives rhon_i = m_i sum_j W_ij (the
     transport-velocity formulation's particle volumes), sparing a second walk of the neighbours.
     """
+    order, pos, bounds, start, nbr = half
     fac = sigma / h ** (dim + 1)
-    fac_w = sigma / h**dim
     inv_h = 1.0 / h
     eta2 = 0.01 * h * h
     dch = delta * h * c0
     hydro = rho0 / (c0 * c0)
-    for i in prange(n):
-        if kind[i] != FLUID:
-            continue
-        s = 0.0
-        diff = 0.0
-        sw = shape(code, dim, 0.0) if with_number_density else 0.0  # the particle's own W(0)
-        for k in range(start[i], start[i + 1]):
-            j = nbr[k]
-            r2 = 0.0
-            vr = 0.0
-            gr = 0.0  # g . (r_j - r_i)
-            for d in range(dim):
-                dx = x[i, d] - x[j, d]
-                r2 += dx * dx
-                vr += (v[i, d] - v[j, d]) * dx
-                gr -= gravity[d] * dx
-            if r2 == 0.0:
-                continue
-            r = np.sqrt(r2)
-            dw = fac * shape_slope(code, dim, r * inv_h)  # W'(r) < 0
-            s += m[j] * vr * dw / r
-            if with_number_density:
-                sw += shape(code, dim, r * inv_h)
-            if dch > 0.0 and kind[j] == FLUID:
-                # r_ji . grad_i W_ij = -r W'(r)
-                diff += (rho[j] - rho[i] - hydro * gr) * (-r * dw) / (r2 + eta2) * (m[j] / rho[j])
-        drho[i] = s + 2.0 * dch * diff
+    w0 = shape(code, dim, 0.0)
+    for i in prange(order.shape[0]):
+        drho[i] = 0.0
         if with_number_density:
-            rhon[i] = m[i] * fac_w * sw
+            rhon[i] = w0 if kind[i] == FLUID else 0.0  # the particle's own W(0) first
+    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
+                j = nbr[k]
+                ci, cj, w = _continuity_pair(x, v, m, rho, kind, i, j, code, dim, fac, inv_h, eta2, dch, hydro,
+                                             gravity)
+                drho[j] += cj
+                if with_number_density and kind[j] == FLUID:
+                    rhon[j] += w
+    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            split = later_split(start, nbr, pos, q, b)
+            fi = kind[i] == FLUID
+            s = drho[i]
+            sw = rhon[i] if with_number_density else 0.0
+            for k in range(start[q], start[q + 1]):
+                j = nbr[k]
+                ci, cj, w = _continuity_pair(x, v, m, rho, kind, i, j, code, dim, fac, inv_h, eta2, dch, hydro,
+                                             gravity)
+                s += ci
+                sw += w
+                if k < split:  # a partner in the next slab got its terms in phase 1
+                    drho[j] += cj
+                    if with_number_density and kind[j] == FLUID:
+                        rhon[j] += w
+            drho[i] = s
+            if with_number_density and fi:
+                rhon[i] = sw
+    if with_number_density:
+        fac_w = sigma / h**dim
+        for i in prange(n):
+            if kind[i] == FLUID:
+                rhon[i] *= m[i] * fac_w
 
 
 @njit(cache=True, parallel=True)
@@ -126,53 +189,105 @@ def density_from_pressure(eos, p, rho0, c0, gamma, p_background):
     return rho0 * base ** (1.0 / gamma)
 
 
-@njit(cache=True, parallel=True)
-def wall_state(x, v, rho, p, kind, start, nbr, code, dim, sigma, h, n, gravity,
-               eos, rho0, c0, gamma, p_background, no_slip, vw):
+@njit(inline="always")
+def _wall_pair(x, v, rho, p, w, f, code, dim, inv_h, gravity):
+    """The terms a fluid row f adds to the sums of a wall row w: W, (p_f + rho_f g . r_wf) W,
+    v_f W (the common factor sigma_d / h^d cancels in the ratios)."""
+    r2 = 0.0
+    gr = 0.0
+    for d in range(dim):
+        dx = x[w, d] - x[f, d]
+        r2 += dx * dx
+        gr += gravity[d] * dx
+    wt = shape(code, dim, np.sqrt(r2) * inv_h)
+    return (wt, (p[f] + rho[f] * gr) * wt, v[f, 0] * wt, (v[f, 1] * wt if dim > 1 else 0.0),
+            (v[f, 2] * wt if dim > 2 else 0.0))
+
+
+@njit(inline="always")
+def _add_wall_terms(rho, p, vw, w, dim, sw, sp, s0, s1, s2):
+    rho[w] += sw
+    p[w] += sp
+    vw[w, 0] += s0
+    if dim > 1:
+        vw[w, 1] += s1
+    if dim > 2:
+        vw[w, 2] += s2
+
+
+@njit(inline="always")
+def _wall_state(x, v, rho, p, kind, half, code, dim, sigma, h, n, gravity,
+                eos, rho0, c0, gamma, p_background, no_slip, vw):
     """Pressure, density and viscous velocity of wall rows (Adami, Hu & Adams 2012, eq. 27-28).
 
         p_w = (sum_f p_f W_wf + g . sum_f rho_f r_wf W_wf) / sum_f W_wf     (static walls)
         rho_w = EOS^-1(p_w)
         v_w = 2 v_wall - sum_f v_f W_wf / sum_f W_wf   (no-slip), or v_wall (free-slip)
 
-    A wall particle with no fluid neighbour gets p_background and rho0.
+    A wall particle with no fluid neighbour gets p_background and rho0. The sums are gathered in
+    the wall rows' own rho, p and vw, then turned into the values.
     """
-    fac = sigma / h**dim
+    order, pos, bounds, start, nbr = half
+    inv_h = 1.0 / h
+    for i in prange(order.shape[0]):
+        if kind[i] == WALL:
+            rho[i] = 0.0
+            p[i] = 0.0
+            for d in range(dim):
+                vw[i, d] = 0.0
+    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab's wall rows
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            if kind[i] != FLUID:
+                continue
+            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
+                j = nbr[k]
+                if kind[j] == WALL:
+                    sw, sp, s0, s1, s2 = _wall_pair(x, v, rho, p, j, i, code, dim, inv_h, gravity)
+                    _add_wall_terms(rho, p, vw, j, dim, sw, sp, s0, s1, s2)
+    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            if kind[i] == WALL:
+                aw, ap, a0, a1, a2 = rho[i], p[i], vw[i, 0], 0.0, 0.0
+                if dim > 1:
+                    a1 = vw[i, 1]
+                if dim > 2:
+                    a2 = vw[i, 2]
+                for k in range(start[q], start[q + 1]):
+                    j = nbr[k]
+                    if kind[j] == FLUID:
+                        sw, sp, s0, s1, s2 = _wall_pair(x, v, rho, p, i, j, code, dim, inv_h, gravity)
+                        aw += sw
+                        ap += sp
+                        a0 += s0
+                        a1 += s1
+                        a2 += s2
+                rho[i] = aw
+                p[i] = ap
+                vw[i, 0] = a0
+                if dim > 1:
+                    vw[i, 1] = a1
+                if dim > 2:
+                    vw[i, 2] = a2
+            elif kind[i] == FLUID:
+                for k in range(start[q], later_split(start, nbr, pos, q, b)):
+                    j = nbr[k]
+                    if kind[j] == WALL:
+                        sw, sp, s0, s1, s2 = _wall_pair(x, v, rho, p, j, i, code, dim, inv_h, gravity)
+                        _add_wall_terms(rho, p, vw, j, dim, sw, sp, s0, s1, s2)
     for i in prange(n):
         if kind[i] != WALL:
             continue
-        sw = 0.0
-        sp = 0.0
-        sg = 0.0
-        sv0 = 0.0  # scalar accumulators: an array per particle would allocate in the hot loop
-        sv1 = 0.0
-        sv2 = 0.0
-        for k in range(start[i], start[i + 1]):
-            j = nbr[k]
-            if kind[j] != FLUID:
-                continue
-            r2 = 0.0
-            gr = 0.0
-            for d in range(dim):
-                dx = x[i, d] - x[j, d]
-                r2 += dx * dx
-                gr += gravity[d] * dx
-            w = fac * shape(code, dim, np.sqrt(r2) / h)
-            sw += w
-            sp += p[j] * w
-            sg += rho[j] * gr * w
-            sv0 += v[j, 0] * w
-            if dim > 1:
-                sv1 += v[j, 1] * w
-            if dim > 2:
-                sv2 += v[j, 2] * w
+        sw = rho[i]
         if sw > 0.0:
-            pw = (sp + sg) / sw
+            pw = p[i] / sw
             p[i] = pw
             rho[i] = density_from_pressure(eos, pw, rho0, c0, gamma, p_background)
             for d in range(dim):
-                sv = sv0 if d == 0 else (sv1 if d == 1 else sv2)
-                vw[i, d] = 2.0 * v[i, d] - sv / sw if no_slip else v[i, d]
+                vw[i, d] = 2.0 * v[i, d] - vw[i, d] / sw if no_slip else v[i, d]
         else:
             p[i] = p_background
             rho[i] = rho0
@@ -189,7 +304,51 @@ def pressure_over_density2(rho, p, n, out_prho2, out_irho):
 
 
 @njit(inline="always")
-def _momentum(x, v, vw, m, rho, prho2, irho, kind, start, nbr, code, dim, sigma, h, n,
+def _momentum_pair(x, v, vw, m, rho, prho2, irho, kind, i, j, code, dim, fac, inv_h, eta2, h,
+                   alpha, beta, c0, nu, wall_viscous):
+    """One pair's accelerations of i and of j (zero for a row that is not fluid)."""
+    d0, d1, d2, r2 = separation(x, i, j, dim)
+    if r2 == 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    fi = kind[i] == FLUID
+    fj = kind[j] == FLUID
+    r = np.sqrt(r2)
+    gw = fac * shape_slope(code, dim, r * inv_h) / r  # grad_i W_ij = gw r_ij
+    pij = prho2[i] + prho2[j]
+    visc = 0.0
+    w0 = 0.0  # v_ij, with the wall velocity for a wall row
+    w1 = 0.0
+    w2 = 0.0
+    if (fi and fj) or wall_viscous:
+        ui = v if fi else vw
+        uj = v if fj else vw
+        w0 = ui[i, 0] - uj[j, 0]
+        vr = w0 * d0
+        if dim > 1:
+            w1 = ui[i, 1] - uj[j, 1]
+            vr += w1 * d1
+        if dim > 2:
+            w2 = ui[i, 2] - uj[j, 2]
+            vr += w2 * d2
+        if alpha > 0.0:
+            # computed for every pair and kept only for approaching ones: a select, not a
+            # branch (whether a pair approaches is random in a disordered flow)
+            mu = h * vr / (r2 + eta2)
+            av = (-alpha * c0 * mu + beta * mu * mu) / (0.5 * (rho[i] + rho[j]))
+            pij += av if vr < 0.0 else 0.0
+        if nu > 0.0:
+            visc = nu * (irho[i] + irho[j]) * gw * r2 / (r2 + eta2)
+    s = -pij * gw
+    f0 = s * d0 + visc * w0  # the pair's push on i per unit mass of j; j gets -f per unit mass of i
+    f1 = s * d1 + visc * w1
+    f2 = s * d2 + visc * w2
+    mj = m[j] if fi else 0.0
+    mi = m[i] if fj else 0.0
+    return mj * f0, mj * f1, mj * f2, -mi * f0, -mi * f1, -mi * f2
+
+
+@njit(inline="always")
+def _momentum(x, v, vw, m, rho, prho2, irho, kind, half, code, dim, sigma, h, n,
               alpha, beta, c0, nu, wall_viscous, gravity, a):
     """dv_i/dt for fluid rows (the course notes' symmetric pressure force, plus viscosity):
 
@@ -202,93 +361,81 @@ def _momentum(x, v, vw, m, rho, prho2, irho, kind, start, nbr, code, dim, sigma,
     mu_ij = h v_ij . r_ij / (r^2 + eta^2) (Monaghan 1992). For a wall neighbour j the viscous
     terms use its wall velocity vw_j (no-slip), or are left out (``wall_viscous`` False:
     free-slip, Adami 2012). ``prho2`` = p / rho^2 and ``irho`` = 1 / rho per row
-    (:func:`pressure_over_density2`).
+    (:func:`pressure_over_density2`). Every term is antisymmetric in i and j: momentum is
+    conserved to round-off.
     """
+    order, pos, bounds, start, nbr = half
     fac = sigma / h ** (dim + 1)
     inv_h = 1.0 / h
     eta2 = 0.01 * h * h
-    for i in prange(n):
-        if kind[i] != FLUID:
-            continue
-        # scalar accumulators and components: an array per particle would allocate in the hot loop
-        a0 = 0.0
-        a1 = 0.0
-        a2 = 0.0
-        pi = prho2[i]
-        xi0 = x[i, 0]
-        vi0 = v[i, 0]
-        xi1 = x[i, 1] if dim > 1 else 0.0
-        vi1 = v[i, 1] if dim > 1 else 0.0
-        xi2 = x[i, 2] if dim > 2 else 0.0
-        vi2 = v[i, 2] if dim > 2 else 0.0
-        for k in range(start[i], start[i + 1]):
-            j = nbr[k]
-            d0 = xi0 - x[j, 0]
-            r2 = d0 * d0
-            d1 = 0.0
-            d2 = 0.0
+    for i in prange(order.shape[0]):
+        for d in range(dim):
+            a[i, d] = 0.0
+    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
+                j = nbr[k]
+                _, _, _, c0j, c1j, c2j = _momentum_pair(x, v, vw, m, rho, prho2, irho, kind, i, j, code, dim, fac,
+                                                        inv_h, eta2, h, alpha, beta, c0, nu, wall_viscous)
+                add_vector(a, j, dim, c0j, c1j, c2j)
+    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
+        b = bounds[t + 1]
+        for q in range(bounds[t], b):
+            i = order[q]
+            split = later_split(start, nbr, pos, q, b)
+            # scalar accumulators: an array per particle would allocate in the hot loop
+            a0 = a[i, 0]
+            a1 = a[i, 1] if dim > 1 else 0.0
+            a2 = a[i, 2] if dim > 2 else 0.0
+            for k in range(start[q], start[q + 1]):
+                j = nbr[k]
+                c0i, c1i, c2i, c0j, c1j, c2j = _momentum_pair(x, v, vw, m, rho, prho2, irho, kind, i, j, code, dim,
+                                                              fac, inv_h, eta2, h, alpha, beta, c0, nu, wall_viscous)
+                a0 += c0i
+                a1 += c1i
+                a2 += c2i
+                if k < split:  # a partner in the next slab got its terms in phase 1
+                    add_vector(a, j, dim, c0j, c1j, c2j)
+            a[i, 0] = a0
             if dim > 1:
-                d1 = xi1 - x[j, 1]
-                r2 += d1 * d1
+                a[i, 1] = a1
             if dim > 2:
-                d2 = xi2 - x[j, 2]
-                r2 += d2 * d2
-            if r2 == 0.0:
-                continue
-            r = np.sqrt(r2)
-            gw = fac * shape_slope(code, dim, r * inv_h) / r  # grad_i W_ij = gw r_ij
-            pij = pi + prho2[j]
-            wall = kind[j] != FLUID
-            visc = 0.0
-            w0 = 0.0  # v_ij, with the wall velocity for a wall neighbour
-            w1 = 0.0
-            w2 = 0.0
-            if not wall or wall_viscous:
-                vv = vw if wall else v
-                w0 = vi0 - vv[j, 0]
-                vr = w0 * d0
-                if dim > 1:
-                    w1 = vi1 - vv[j, 1]
-                    vr += w1 * d1
-                if dim > 2:
-                    w2 = vi2 - vv[j, 2]
-                    vr += w2 * d2
-                if alpha > 0.0:
-                    # computed for every pair and kept only for approaching ones: a select, not a
-                    # branch (whether a pair approaches is random in a disordered flow)
-                    mu = h * vr / (r2 + eta2)
-                    av = (-alpha * c0 * mu + beta * mu * mu) / (0.5 * (rho[i] + rho[j]))
-                    pij += av if vr < 0.0 else 0.0
-                if nu > 0.0:
-                    visc = m[j] * nu * (irho[i] + irho[j]) * gw * r2 / (r2 + eta2)
-            s = -m[j] * pij * gw
-            a0 += s * d0 + visc * w0
-            a1 += s * d1 + visc * w1
-            a2 += s * d2 + visc * w2
-        a[i, 0] = a0 + gravity[0]
-        if dim > 1:
-            a[i, 1] = a1 + gravity[1]
-        if dim > 2:
-            a[i, 2] = a2 + gravity[2]
+                a[i, 2] = a2
+    for i in prange(n):
+        if kind[i] == FLUID:
+            for d in range(dim):
+                a[i, d] += gravity[d]
 
 
 def _momentum_variant(dim):
     @njit(cache=True, parallel=True)
-    def momentum_d(x, v, vw, m, rho, prho2, irho, kind, start, nbr, code, sigma, h, n, alpha, beta, c0, nu,
+    def momentum_d(x, v, vw, m, rho, prho2, irho, kind, half, code, sigma, h, n, alpha, beta, c0, nu,
                    wall_viscous, gravity, a):
-        _momentum(x, v, vw, m, rho, prho2, irho, kind, start, nbr, code, dim, sigma, h, n, alpha, beta, c0, nu,
+        _momentum(x, v, vw, m, rho, prho2, irho, kind, half, code, dim, sigma, h, n, alpha, beta, c0, nu,
                   wall_viscous, gravity, a)
     return momentum_d
 
 
 def _continuity_variant(dim):
     @njit(cache=True, parallel=True)
-    def continuity_d(x, v, m, rho, kind, start, nbr, code, sigma, h, n, delta, c0, rho0, gravity, drho,
+    def continuity_d(x, v, m, rho, kind, half, code, sigma, h, n, delta, c0, rho0, gravity, drho,
                      with_number_density, rhon):
-        _continuity(x, v, m, rho, kind, start, nbr, code, dim, sigma, h, n, delta, c0, rho0, gravity, drho,
+        _continuity(x, v, m, rho, kind, half, code, dim, sigma, h, n, delta, c0, rho0, gravity, drho,
                     with_number_density, rhon)
     return continuity_d
 
 
-momentum = by_dimension(_momentum, _momentum_variant, 11)
-continuity = by_dimension(_continuity, _continuity_variant, 8)
+def _wall_state_variant(dim):
+    @njit(cache=True, parallel=True)
+    def wall_state_d(x, v, rho, p, kind, half, code, sigma, h, n, gravity, eos, rho0, c0, gamma, p_background,
+                     no_slip, vw):
+        _wall_state(x, v, rho, p, kind, half, code, dim, sigma, h, n, gravity, eos, rho0, c0, gamma,
+                    p_background, no_slip, vw)
+    return wall_state_d
+
+
+momentum = by_dimension(_momentum, _momentum_variant, 10)
+continuity = by_dimension(_continuity, _continuity_variant, 7)
+wall_state = by_dimension(_wall_state, _wall_state_variant, 7)

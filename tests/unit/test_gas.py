@@ -42,7 +42,7 @@ def test_h_solve_on_a_lattice_gives_eta_dx_and_the_density(dim, n):
     nl = _neighbours(x, h, k)
     out = {f: np.zeros(len(x)) for f in ("rho", "omega", "divv", "curlv")}
     flag = np.zeros(len(x), np.int8)
-    gas.density_and_h(x, np.zeros_like(x), m, h, np.zeros(len(x), np.int8), nl.start, nl.nbr, k.code, dim,
+    gas.density_and_h(x, np.zeros_like(x), m, h, np.zeros(len(x), np.int8), nl.full().start, nl.full().nbr, k.code, dim,
                       k.sigma, len(x), eta, 1.2 * h, 1e-10, 50, out["rho"], out["omega"], out["divv"],
                       out["curlv"], flag)
     inner = np.all(np.abs(x - 0.5) < 0.5 - 3 * eta * dx, axis=1)
@@ -71,7 +71,7 @@ def test_pair_sums_conserve_momentum_and_energy_to_round_off():
     alpha = rng.random(n)
     nl = _neighbours(x, h, k)
     a, du, vs = np.zeros((n, 2)), np.zeros(n), np.zeros(n)
-    gas.gas_forces(x, v, m, rho, p, cs, h, omega, u, alpha, np.zeros(n, np.int8), nl.start, nl.nbr, k.code, 2,
+    gas.gas_forces(x, v, m, rho, p, cs, h, omega, u, alpha, np.zeros(n, np.int8), nl.half, k.code, 2,
                    k.sigma, n, 1.0, a, du, vs)
     mom = (m[:, None] * a).sum(axis=0)
     assert np.all(np.abs(mom) < 1e-12 * np.abs(m[:, None] * a).sum(axis=0))

@@ -1,4 +1,5 @@
-"""Cell-linked list and neighbour list against brute force, and the canonical order."""
+"""Cell-linked list, the half neighbour list and its gather view against brute force, and the
+canonical order."""
 
 import numpy as np
 import pytest
@@ -14,7 +15,7 @@ def test_same_sets_as_brute_force_with_ghost_rows(dim):
     ids = rng.permutation(n).astype(np.int64)
     radius = 0.17
     grid = CellGrid(np.full(dim, -1.0), radius, x, ids)
-    nl = NeighbourList().build(grid, x, n_query, radius=radius)  # rows >= n_query act as ghosts
+    nl = NeighbourList().build(grid, x, n_query, radius=radius).full()  # rows >= n_query act as ghosts
     ref = brute_force_neighbours(x, n_query, radius)
     for i in range(n_query):
         got = nl.nbr[nl.start[i]:nl.start[i + 1]]
@@ -31,7 +32,7 @@ def test_periodic_images_are_found_as_ghost_rows():
     x = np.concatenate([owned, images])
     ids = np.concatenate([np.arange(400)] * 9).astype(np.int64)
     grid = CellGrid(np.zeros(2), radius, x, ids)
-    nl = NeighbourList().build(grid, x, 400, radius=radius)
+    nl = NeighbourList().build(grid, x, 400, radius=radius).full()
     for i in range(400):
         got = np.sort(nl.nbr[nl.start[i]:nl.start[i + 1]])
         d = owned - owned[i]
@@ -50,7 +51,7 @@ def test_order_is_canonical_whatever_the_row_order():
     lists = []
     for order in (np.arange(800), perm):
         xs, idss = x[order], ids[order]
-        nl = NeighbourList().build(CellGrid(np.zeros(2), radius, xs, idss), xs, 800, radius=radius)
+        nl = NeighbourList().build(CellGrid(np.zeros(2), radius, xs, idss), xs, 800, radius=radius).full()
         by_id = {}
         for i in range(800):
             by_id[idss[i]] = idss[nl.nbr[nl.start[i]:nl.start[i + 1]]].tolist()
@@ -64,7 +65,7 @@ def test_variable_radius_uses_the_larger_h_of_a_pair():
     h = 0.03 + 0.05 * rng.random(500)
     kappa = 2.0
     grid = CellGrid(np.zeros(3), kappa * h.max(), x, np.arange(500, dtype=np.int64))
-    nl = NeighbourList().build(grid, x, 500, h=h, kappa=kappa)
+    nl = NeighbourList().build(grid, x, 500, h=h, kappa=kappa).full()
     for i in range(0, 500, 7):
         r = np.linalg.norm(x - x[i], axis=1)
         expect = np.flatnonzero(r < kappa * np.maximum(h, h[i]))
@@ -80,3 +81,50 @@ def test_cell_order_groups_rows_by_cell_then_id():
     cells = np.floor(x[order] / 0.25).astype(int)
     key = [tuple(c) + (i,) for c, i in zip(cells, ids[order])]
     assert key == sorted(key)
+
+
+def test_half_list_holds_each_needed_pair_once_in_canonical_order():
+    """Each pair within reach once, in the row that comes first; none between two ghosts or two
+    inert rows; a row's partners in canonical order; the gather view is its exact transpose."""
+    rng = np.random.default_rng(13)
+    n, n_owned, radius = 1200, 800, 0.08
+    x = rng.random((n, 2))
+    ids = rng.permutation(n).astype(np.int64)
+    inert = rng.random(n) < 0.3
+    grid = CellGrid(np.zeros(2), radius, x, ids)
+    nl = NeighbourList().build(grid, x, n_owned, radius=radius, inert=inert)
+    got = set()
+    for q in range(n):
+        part = nl.nbr[nl.start[q]:nl.start[q + 1]]
+        assert np.all(nl.pos[part] > q) and np.all(np.diff(nl.pos[part]) > 0)
+        got |= {(min(nl.order[q], j), max(nl.order[q], j)) for j in part.tolist()}
+    assert len(got) == nl.pairs  # no pair twice
+    d = np.linalg.norm(x[:, None] - x[None, :], axis=2)
+    i, j = np.nonzero(np.triu(d < radius, 1))
+    keep = ((i < n_owned) | (j < n_owned)) & ~(inert[i] & inert[j])
+    assert got == set(zip(i[keep].tolist(), j[keep].tolist()))
+    full = nl.full()
+    for r in range(n_owned):
+        row = full.nbr[full.start[r]:full.start[r + 1]]
+        assert np.all(np.diff(nl.pos[row]) > 0)  # canonical order, the row itself included
+        near = (d[r] < radius) & ~(inert & inert[r])
+        near[r] = True  # a row is always its own neighbour, inert or not
+        expect = np.flatnonzero(near)
+        assert np.array_equal(np.sort(row), expect), r
+
+
+def test_slabs_never_let_a_pair_skip_a_slab():
+    rng = np.random.default_rng(17)
+    x = rng.random((3000, 2))
+    grid = CellGrid(np.zeros(2), 0.05, x, np.arange(3000, dtype=np.int64))
+    nl = NeighbourList().build(grid, x, 3000, radius=0.05, slabs=4)
+    assert nl.bounds.tolist() == np.linspace(0, 3000, 5).astype(int).tolist()
+    slab = np.searchsorted(nl.bounds, np.arange(3000), side="right") - 1
+    for q in range(3000):
+        part = nl.pos[nl.nbr[nl.start[q]:nl.start[q + 1]]]
+        assert np.all(slab[part] - slab[q] <= 1)
+    # a rank too thin for that many slabs gets fewer: here pairs span the whole of it, and only
+    # two slabs (which no pair can skip) remain
+    thin = NeighbourList().build(CellGrid(np.zeros(2), 2.0, x, np.arange(3000, dtype=np.int64)), x, 3000,
+                                 radius=2.0, slabs=4)
+    assert thin.bounds.tolist() == [0, 1500, 3000]

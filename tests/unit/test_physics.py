@@ -35,9 +35,12 @@ def pairs(x, kernel, h):
     return rij, r, w, dw
 
 
-def nlist(c, kernel, h):
+def nlist(c, kernel, h, slabs=1):
     grid = CellGrid(np.zeros(2) - 1.0, kernel.support(h), c["x"], c["ids"])
-    return NeighbourList().build(grid, c["x"], len(c["x"]), radius=kernel.support(h))
+    nl = NeighbourList().build(grid, c["x"], len(c["x"]), radius=kernel.support(h),
+                               inert=c["kind"] == WALL, slabs=slabs)
+    assert nl.bounds.shape[0] == slabs + 1  # the cloud is wide enough for that many slabs
+    return nl
 
 
 @pytest.mark.parametrize("name", ["cubic_spline", "wendland_c2", "quintic_spline"])
@@ -45,7 +48,7 @@ def test_density_summation_matches_brute_force(name):
     c, k, h = cloud(), get_kernel(name, 2), 0.06
     nl = nlist(c, k, h)
     rho = np.zeros(len(c["x"]))
-    wcsph.density_summation(c["x"], c["m"], c["kind"], nl.start, nl.nbr, k.code, 2, k.sigma, h, len(rho), rho)
+    wcsph.density_summation(c["x"], c["m"], c["kind"], nl.half, k.code, 2, k.sigma, h, len(rho), rho)
     _, _, w, _ = pairs(c["x"], k, h)
     ref = (w * c["m"][None, :]).sum(axis=1)
     fluid = c["kind"] == FLUID
@@ -57,7 +60,7 @@ def test_continuity_with_delta_sph_matches_brute_force():
     nl = nlist(c, k, h)
     delta, c0, rho0, gamma = 0.1, 30.0, 1000.0, 7.0
     out = np.zeros(len(c["x"]))
-    wcsph.continuity(c["x"], c["v"], c["m"], c["rho"], c["kind"], nl.start, nl.nbr, k.code, 2, k.sigma, h,
+    wcsph.continuity(c["x"], c["v"], c["m"], c["rho"], c["kind"], nl.half, k.code, 2, k.sigma, h,
                      len(out), delta, c0, rho0, G, out, False, out)
     rij, r, _, dw = pairs(c["x"], k, h)
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -85,7 +88,7 @@ def test_momentum_matches_brute_force(no_slip):
     alpha, beta, c0, nu = 0.1, 0.05, 30.0, 1e-3
     a = np.zeros_like(c["x"])
     wcsph.momentum(c["x"], c["v"], c["vw"], c["m"], c["rho"], c["p"] / c["rho"] ** 2, 1 / c["rho"], c["kind"],
-                   nl.start, nl.nbr, k.code, 2, k.sigma, h, len(a), alpha, beta, c0, nu, no_slip, G, a)
+                   nl.half, k.code, 2, k.sigma, h, len(a), alpha, beta, c0, nu, no_slip, G, a)
     rij, r, _, dw = pairs(c["x"], k, h)
     with np.errstate(invalid="ignore", divide="ignore"):
         gradw = np.where(r[..., None] > 0, dw[..., None] * rij / r[..., None], 0.0)
@@ -113,7 +116,7 @@ def test_pair_forces_conserve_momentum_to_round_off():
     nl = nlist(c, k, h)
     a = np.zeros_like(c["x"])
     wcsph.momentum(c["x"], c["v"], c["v"], c["m"], c["rho"], c["p"] / c["rho"] ** 2, 1 / c["rho"], c["kind"],
-                   nl.start, nl.nbr, k.code, 2, k.sigma, h, len(a), 0.1, 0.1, 30.0, 1e-3, False, np.zeros(2), a)
+                   nl.half, k.code, 2, k.sigma, h, len(a), 0.1, 0.1, 30.0, 1e-3, False, np.zeros(2), a)
     total = (c["m"][:, None] * a).sum(axis=0)
     scale = np.abs(c["m"][:, None] * a).sum(axis=0)
     assert np.all(np.abs(total) < 1e-13 * scale), (total, scale)
@@ -144,7 +147,7 @@ def test_wall_state_extrapolates_hydrostatic_pressure():
     vw = np.zeros_like(x)
     nl = NeighbourList().build(CellGrid(np.array([-1.0, -1.0]), k.support(h), x, np.arange(len(x))), x, 1,
                                radius=k.support(h))
-    wcsph.wall_state(x, v, rho, p, kind, nl.start, nl.nbr, k.code, 2, k.sigma, h, 1, g, wcsph.EOS_LINEAR,
+    wcsph.wall_state(x, v, rho, p, kind, nl.half, k.code, 2, k.sigma, h, 1, g, wcsph.EOS_LINEAR,
                      1000.0, 20.0, 7.0, 0.0, True, vw)
     assert abs(p[0] - 1000.0 * 9.81 * (0.1 + dx / 2)) < 1e-9 * p[0]
     assert abs(rho[0] - (1000.0 + p[0] / 400.0)) < 1e-9

@@ -15,7 +15,8 @@ def run(x, kind, v, k, h, dx, A=2.0, R=0.2, surface=0.75, n=None):
     nl = NeighbourList().build(CellGrid(np.full(2, -1.0), k.support(h), x, np.arange(len(x))), x, n,
                                radius=k.support(h))
     vs = np.zeros((len(x), 2))
-    shifting_velocity(x, v, m, rho, kind, nl.start, nl.nbr, k.code, 2, k.sigma, h, n, dx, A, R, surface, vs)
+    acc = np.empty((len(x), 7))
+    shifting_velocity(x, v, m, rho, kind, nl.half, k.code, 2, k.sigma, h, n, dx, A, R, surface, acc, vs)
     return vs, m, rho
 
 

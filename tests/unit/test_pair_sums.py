@@ -1,0 +1,181 @@
+"""The half-list pair sums: brute force where test_physics has none, and the claim the whole
+code rests on -- every pair kernel gives bitwise the same result whatever the row order and
+however many slabs (threads) the list is cut into."""
+
+import numpy as np
+import pytest
+
+from sph_mpi.fields import FLUID, WALL
+from sph_mpi.kernels import get_kernel
+from sph_mpi.neighbours import CellGrid, NeighbourList
+from sph_mpi.physics import gas, shifting, tvf, wcsph
+
+G = np.array([0.3, -9.81])
+H = 0.06
+
+
+def cloud(n=500, walls=120, seed=0):
+    """Disordered fluid above a band of wall particles, with random fields (2D)."""
+    rng = np.random.default_rng(seed)
+    xf = rng.random((n, 2)) * [1.2, 0.6] + [0.0, 0.1]
+    xw = np.stack([rng.random(walls) * 1.2, rng.random(walls) * 0.1], axis=1)
+    x = np.concatenate([xf, xw])
+    N = len(x)
+    kind = np.concatenate([np.zeros(n, np.int8), np.ones(walls, np.int8)])
+    vt = rng.normal(size=(N, 2))
+    return dict(x=x, kind=kind, v=rng.normal(size=(N, 2)), vt=vt, m=1.0 + 0.1 * rng.random(N),
+                rho=1000.0 + 5 * rng.normal(size=N), p=100.0 * rng.normal(size=N),
+                vw=rng.normal(size=(N, 2)), ids=np.arange(N, dtype=np.int64),
+                h=H * (0.8 + 0.2 * rng.random(N)), omega=1.0 + 0.1 * rng.random(N), alpha=rng.random(N))
+
+
+def half_list(c, k, slabs=1):
+    grid = CellGrid(np.zeros(2) - 1.0, k.support(H), c["x"], c["ids"])
+    nl = NeighbourList().build(grid, c["x"], len(c["x"]), radius=k.support(H), inert=c["kind"] == WALL,
+                               slabs=slabs)
+    assert nl.bounds.shape[0] == slabs + 1
+    return nl
+
+
+def brute(x, k):
+    rij = x[:, None, :] - x[None, :, :]
+    r = np.linalg.norm(rij, axis=2)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        gw = np.where(r > 0, k.dw_dr(r, H) / r, 0.0)   # grad_i W_ij = gw r_ij
+    return rij, r, k.w(r, H), gw
+
+
+def _momentum(c, nl, k):
+    a = np.zeros_like(c["x"])
+    wcsph.momentum(c["x"], c["v"], c["vw"], c["m"], c["rho"], c["p"] / c["rho"] ** 2, 1 / c["rho"], c["kind"],
+                   nl.half, k.code, 2, k.sigma, H, len(a), 0.1, 0.05, 30.0, 1e-3, True, G, a)
+    return {"a": a}
+
+
+def _continuity(c, nl, k):
+    drho, rhon = np.zeros(len(c["x"])), np.zeros(len(c["x"]))
+    wcsph.continuity(c["x"], c["v"], c["m"], c["rho"], c["kind"], nl.half, k.code, 2, k.sigma, H, len(drho),
+                     0.1, 30.0, 1000.0, G, drho, True, rhon)
+    return {"drho": drho, "rhon": rhon}
+
+
+def _density(c, nl, k):
+    rho = c["rho"].copy()
+    wcsph.density_summation(c["x"], c["m"], c["kind"], nl.half, k.code, 2, k.sigma, H, len(rho), rho)
+    return {"rho": rho}
+
+
+def _wall_state(c, nl, k):
+    rho, p, vw = c["rho"].copy(), c["p"].copy(), np.zeros_like(c["x"])
+    wcsph.wall_state(c["x"], c["v"], rho, p, c["kind"], nl.half, k.code, 2, k.sigma, H, len(rho), G,
+                     wcsph.EOS_TAIT, 1000.0, 30.0, 7.0, 0.0, True, vw)
+    wall = c["kind"] == WALL
+    return {"p": np.where(wall, p, 0.0), "rho": np.where(wall, rho, 0.0), "vw": np.where(wall[:, None], vw, 0.0)}
+
+
+def _tvf(c, nl, k, subtract=True):
+    n = len(c["x"])
+    v2 = (c["m"] / c["rho"]) ** 2
+    pavg = np.zeros((n, 2))
+    if subtract:
+        tvf.neighbour_mean_pressure(c["p"], nl.half, n, pavg)
+    a, at = np.zeros((n, 2)), np.zeros((n, 2))
+    tvf.momentum_tvf(c["x"], c["v"], c["vt"], c["vw"], c["m"], c["rho"], v2, c["p"], pavg, c["kind"], nl.half,
+                     k.code, 2, k.sigma, H, n, 1e-3, 50.0, True, subtract, G, a, at)
+    return {"a": a, "at": at}
+
+
+def _number_density(c, nl, k):
+    rho = c["rho"].copy()
+    tvf.number_density(c["x"], c["m"], c["kind"], nl.half, k.code, 2, k.sigma, H, len(rho), rho)
+    return {"rho": rho}
+
+
+def _shifting(c, nl, k):
+    n = len(c["x"])
+    vs, acc = np.zeros((n, 2)), np.zeros((n, 7))
+    shifting.shifting_velocity(c["x"], c["v"], c["m"], c["rho"], c["kind"], nl.half, k.code, 2, k.sigma, H, n,
+                               H / 1.3, 2.0, 0.2, 0.75, acc, vs)
+    return {"vs": vs}
+
+
+def _gas(c, nl, k):
+    n = len(c["x"])
+    p = np.abs(c["p"]) + 1.0
+    cs = np.sqrt(1.4 * p / c["rho"])
+    a, du, vs = np.zeros((n, 2)), np.zeros(n), np.zeros(n)
+    gas.gas_forces(c["x"], c["v"], c["m"], c["rho"], p, cs, c["h"], c["omega"], p / (0.4 * c["rho"]),
+                   c["alpha"], np.zeros(n, np.int8), nl.half, k.code, 2, k.sigma, n, 1.0, a, du, vs)
+    return {"a": a, "du": du, "vsig": vs}
+
+
+KERNELS = {"momentum": _momentum, "continuity": _continuity, "density_summation": _density,
+           "wall_state": _wall_state, "momentum_tvf": _tvf, "number_density": _number_density,
+           "shifting": _shifting, "gas_forces": _gas}
+
+
+@pytest.mark.parametrize("name", list(KERNELS))
+def test_bitwise_the_same_for_any_row_order_and_slab_count(name):
+    k = get_kernel("wendland_c2", 2)
+    c = cloud()
+    ref = KERNELS[name](c, half_list(c, k), k)
+    perm = np.random.default_rng(3).permutation(len(c["x"]))
+    cp = {f: v[perm] for f, v in c.items()}
+    for slabs in (2, 4):
+        got = KERNELS[name](cp, half_list(cp, k, slabs), k)
+        for f in ref:
+            assert np.array_equal(ref[f][perm], got[f]), f"{name}: {f} differs with {slabs} slabs, rows permuted"
+
+
+def test_wall_state_matches_brute_force():
+    k = get_kernel("wendland_c2", 2)
+    c = cloud()
+    out = _wall_state(c, half_list(c, k, 3), k)
+    rij, r, w, _ = brute(c["x"], k)
+    fluid_j = (c["kind"] == FLUID)[None, :]
+    wf = np.where(fluid_j, w, 0.0)
+    sw = wf.sum(axis=1)
+    sp = (wf * (c["p"][None, :] + c["rho"][None, :] * (rij * G).sum(axis=2))).sum(axis=1)
+    wall = (c["kind"] == WALL) & (sw > 0)
+    pw = sp[wall] / sw[wall]
+    np.testing.assert_allclose(out["p"][wall], pw, rtol=1e-10, atol=1e-9 * np.abs(pw).max())
+    B = 1000.0 * 30.0**2 / 7.0
+    np.testing.assert_allclose(out["rho"][wall], 1000.0 * np.maximum(1 + pw / B, 1e-6) ** (1 / 7), rtol=1e-12)
+    vf = (wf[..., None] * c["v"][None, :, :]).sum(axis=1)[wall] / sw[wall, None]
+    np.testing.assert_allclose(out["vw"][wall], 2 * c["v"][wall] - vf, rtol=1e-10, atol=1e-10)
+
+
+@pytest.mark.parametrize("subtract", [False, True])
+def test_transport_velocity_momentum_matches_brute_force(subtract):
+    k = get_kernel("wendland_c2", 2)
+    c = cloud()
+    out = _tvf(c, half_list(c, k, 2), k, subtract)
+    rij, r, w, gw = brute(c["x"], k)
+    near = r < k.support(H)
+    pavg = np.where(near, c["p"][None, :], 0.0).sum(axis=1) / near.sum(axis=1) if subtract else np.zeros(len(r))
+    fluid = c["kind"] == FLUID
+    rho, p, m, v = c["rho"], c["p"], c["m"], c["v"]
+    V2 = (m / rho) ** 2
+    vv = (V2[:, None] + V2[None, :]) * gw
+    inv = 1.0 / (rho[:, None] + rho[None, :])
+    f = -(rho[None, :] * (p[:, None] - pavg[:, None]) + rho[:, None] * (p[None, :] - pavg[:, None])) * inv
+    Ar = np.where(fluid, rho, 0.0)[None, :, None] * v[None, :, :] * ((c["vt"] - v)[None, :, :] * rij).sum(axis=2)[..., None]
+    Ai = np.where(fluid, rho, 0.0)[:, None, None] * v[:, None, :] * ((c["vt"] - v)[:, None, :] * rij).sum(axis=2)[..., None]
+    vj = np.where(fluid[None, :, None], v[None, :, :], c["vw"][None, :, :])
+    eta = 2e-3 * rho[:, None] * rho[None, :] * inv
+    term = vv[..., None] * (f[..., None] * rij + 0.5 * (Ai + Ar) + eta[..., None] * (v[:, None, :] - vj))
+    a = term.sum(axis=1) / m[:, None] + G
+    at = (-50.0 * vv[..., None] * rij).sum(axis=1) / m[:, None]
+    scale = np.abs(a[fluid]).max()
+    np.testing.assert_allclose(out["a"][fluid], a[fluid], rtol=1e-9, atol=1e-11 * scale)
+    np.testing.assert_allclose(out["at"][fluid], at[fluid], rtol=1e-9, atol=1e-11 * np.abs(at[fluid]).max())
+
+
+def test_number_density_matches_brute_force():
+    k = get_kernel("wendland_c2", 2)
+    c = cloud()
+    out = _number_density(c, half_list(c, k, 2), k)
+    _, _, w, _ = brute(c["x"], k)
+    fluid = c["kind"] == FLUID
+    np.testing.assert_allclose(out["rho"][fluid], (c["m"] * w.sum(axis=1))[fluid], rtol=1e-12)
+    assert np.array_equal(out["rho"][~fluid], c["rho"][~fluid])  # wall rows untouched
