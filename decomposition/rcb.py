@@ -11,11 +11,22 @@ from __future__ import annotations
 
 import numpy as np
 from mpi4py import MPI
+from numba import njit
 
 from .domain import Domain
 
 _BINS = 256
 _ROUNDS = 3
+
+
+@njit(cache=True)
+def _descend(x, axis, cut, left, right, leaf_rank, out):
+    """out[i] = the leaf rank of x[i], walking the tree from the root (node 0)."""
+    for i in range(x.shape[0]):
+        node = 0
+        while leaf_rank[node] < 0:
+            node = left[node] if x[i, axis[node]] < cut[node] else right[node]
+        out[i] = leaf_rank[node]
 
 
 class RCBTree:
@@ -32,16 +43,10 @@ class RCBTree:
         return self.boxes.shape[0]
 
     def owner(self, x: np.ndarray) -> np.ndarray:
-        """Rank owning each position: x < cut goes to the lower child."""
-        node = np.zeros(x.shape[0], np.int64)
-        while True:
-            inner = self.leaf_rank[node] < 0
-            if not inner.any():
-                return self.leaf_rank[node]
-            idx = np.flatnonzero(inner)
-            nd = node[idx]
-            below = x[idx, self.axis[nd]] < self.cut[nd]
-            node[idx] = np.where(below, self.left[nd], self.right[nd])
+        """Rank owning each position (int32): x < cut goes to the lower child."""
+        out = np.empty(x.shape[0], np.int32)
+        _descend(x, self.axis, self.cut, self.left, self.right, self.leaf_rank, out)
+        return out
 
     @classmethod
     def single(cls, domain: Domain) -> "RCBTree":

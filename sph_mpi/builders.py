@@ -35,10 +35,31 @@ def _counts(lo, hi, dx):
     return np.maximum(1, np.rint((np.asarray(hi) - np.asarray(lo)) / dx).astype(np.int64))
 
 
-def _lattice(lo, counts, dx, start, stop):
+LATTICE_CHUNK = 1 << 16  # candidate points made at once where most are dropped
+
+
+def _lattice(lo, counts, dx, start, stop, keep=None):
+    """Centres lo + (i + 1/2) dx of the lattice cells [start, stop), row-major (last axis fastest).
+
+    With ``keep`` (positions -> bool mask) only the kept points are returned, made in chunks: a
+    wall box's candidates fill the whole tank, and never exist all at once.
+    """
+    if keep is None:
+        return _lattice_points(lo, counts, dx, start, stop)
+    parts = [np.zeros((0, len(counts)))]
+    for a in range(start, stop, LATTICE_CHUNK):
+        x = _lattice_points(lo, counts, dx, a, min(a + LATTICE_CHUNK, stop))
+        parts.append(x[keep(x)])
+    return np.concatenate(parts)
+
+
+def _lattice_points(lo, counts, dx, start, stop):
     idx = np.arange(start, stop, dtype=np.int64)
-    ijk = np.stack(np.unravel_index(idx, tuple(counts)), axis=1) if len(counts) else idx[:, None]
-    return np.asarray(lo, dtype=np.float64) + (ijk + 0.5) * dx
+    x = np.empty((stop - start, len(counts)))
+    for d in range(len(counts) - 1, -1, -1):
+        x[:, d] = lo[d] + (idx % counts[d] + 0.5) * dx
+        idx //= counts[d]
+    return x
 
 
 class FluidBlock(Builder):
@@ -65,9 +86,8 @@ class FluidBlock(Builder):
         return self.hi[-1] + self.wave["amplitude"] * np.cos(self.wave["wavenumber"] * (x[:, 0] - self.lo[0]))
 
     def points(self, start, stop):
-        x = _lattice(self.lo, self.counts, self.dx, start, stop)
-        if self.wave:
-            x = x[x[:, -1] < self._surface(x)]
+        x = _lattice(self.lo, self.counts, self.dx, start, stop,
+                     keep=(lambda x: x[:, -1] < self._surface(x)) if self.wave else None)
         eos = self.physics["eos"]
         p = np.zeros(len(x))
         if self.hydrostatic:
@@ -117,9 +137,8 @@ class Walls(Builder):
         return int(np.prod(self.counts))
 
     def points(self, start, stop):
-        x = _lattice(self.outer_lo, self.counts, self.dx, start, stop)
-        outside = np.any((x < self.lo) | (x > self.hi), axis=1)
-        x = x[outside]
+        x = _lattice(self.outer_lo, self.counts, self.dx, start, stop,
+                     keep=lambda x: np.any((x < self.lo) | (x > self.hi), axis=1))
         v = np.zeros_like(x)
         if self.velocity is not None:
             # a wall particle moves if it lies beyond one of the moving faces

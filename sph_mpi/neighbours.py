@@ -37,18 +37,37 @@ class CellGrid:
     rows inside a cell by global id. ``x_sorted`` holds the positions in that order, so the
     neighbour search reads them sequentially instead of through the row indirection; ``pos``
     maps a row to its canonical position.
+
+    ``reuse``, the grid of the previous step, lends its arrays (grown with a margin when too
+    short): binning every step then allocates nothing, and the heap holds no freed copies.
     """
 
-    def __init__(self, origin, radius, x, ids):
-        self.dim = x.shape[1]
+    def __init__(self, origin, radius, x, ids, reuse: "CellGrid | None" = None):
+        n, self.dim = x.shape
         self.cell_size = float(radius) / REACH
         self.origin = np.ascontiguousarray(origin, dtype=np.float64)
-        self.cell_of, self.cell_start, self.rows, self.shape = bin_rows(x, ids, self.origin, self.cell_size)
+        lo, self.shape = _cell_range(x, self.origin, self.cell_size)
+        ncells = int(np.prod(self.shape))
+        old = reuse._buffers if reuse is not None else {}
+        self._buffers = {name: _lend(old.get(name), rows, dtype, tail)
+                         for name, rows, dtype, tail in (("cell_of", n, np.int32, ()), ("rows", n, np.int32, ()),
+                                                         ("pos", n, np.int32, ()), ("x", n, np.float64, (self.dim,)),
+                                                         ("start", ncells + 1, np.int32, ()))}
+        b = self._buffers
+        self.cell_of, self.rows, self.pos = b["cell_of"][:n], b["rows"][:n], b["pos"][:n]
+        self.cell_start, self.x_sorted = b["start"][: ncells + 1], b["x"][:n]
+        _bin(x, ids, self.origin, self.cell_size, lo, self.shape, self.cell_of, self.cell_start, self.rows)
+        np.take(x, self.rows, axis=0, out=self.x_sorted)
+        _invert(self.rows, self.pos)
         self.stencil = stencil_offsets(self.shape)
         self.span = 2 * REACH + 1  # cells in each contiguous run along the last axis
-        self.x_sorted = x[self.rows]
-        self.pos = np.empty_like(self.rows)  # canonical position of each row: the inverse of rows
-        self.pos[self.rows] = np.arange(self.rows.shape[0], dtype=self.rows.dtype)
+
+
+def _lend(buf, rows, dtype, tail):
+    """``buf`` if it holds ``rows`` rows, else a new array with an eighth more."""
+    if buf is None or buf.shape[0] < rows:
+        return np.empty((rows + rows // 8 + 16,) + tail, dtype)
+    return buf
 
 
 @njit(cache=True, inline="always")
@@ -57,12 +76,9 @@ def _global_cell(x, i, d, origin, inv):
 
 
 @njit(cache=True)
-def bin_rows(x, ids, origin, cell_size):
-    """Counting sort of all rows into local cells, then each cell sorted by global id.
-
-    Returns (cell_of (n,), cell_start (ncells + 1,), rows (n,), shape (dim,)). The global cell
-    of a row is computed twice rather than stored (an (n, d) array the size of the positions).
-    """
+def _cell_range(x, origin, cell_size):
+    """The lowest global cell of the rows and the local grid's shape, with REACH empty layers
+    each side (the stencil never leaves the grid)."""
     n, dim = x.shape
     inv = 1.0 / cell_size
     lo = np.zeros(dim, np.int64)
@@ -78,27 +94,37 @@ def bin_rows(x, ids, origin, cell_size):
             if c > hi[d]:
                 hi[d] = c
     shape = np.empty(dim, np.int64)
-    ncells = 1
     for d in range(dim):
-        shape[d] = hi[d] - lo[d] + 1 + 2 * REACH  # empty layers each side: the stencil never leaves the grid
-        ncells *= shape[d]
-    cell_of = np.empty(n, np.int32)  # int32: a rank holds fewer than 2^31 cells and rows
+        shape[d] = hi[d] - lo[d] + 1 + 2 * REACH
+    return lo, shape
+
+
+@njit(cache=True)
+def _bin(x, ids, origin, cell_size, lo, shape, cell_of, start, rows):
+    """Counting sort of all rows into local cells, then each cell sorted by global id.
+
+    Fills cell_of (n,) (int32: a rank holds fewer than 2^31 cells and rows), start (ncells + 1,)
+    and rows (n,). The global cell of a row is computed again rather than stored (an (n, d)
+    array the size of the positions).
+    """
+    n, dim = x.shape
+    inv = 1.0 / cell_size
+    ncells = start.shape[0] - 1
     for i in range(n):
         c = 0
         for d in range(dim):
             c = c * shape[d] + (_global_cell(x, i, d, origin, inv) - lo[d] + REACH)
         cell_of[i] = c
-    start = np.zeros(ncells + 1, np.int32)  # int32 offsets: the grid covers empty space too
+    start[:] = 0
     for i in range(n):
-        start[cell_of[i] + 1] += 1
-    for c in range(ncells):
-        start[c + 1] += start[c]
-    fill = start[:-1].copy()
-    rows = np.empty(n, np.int32)
-    for i in range(n):
+        start[cell_of[i]] += 1
+    for c in range(1, ncells):  # start[c]: the end of cell c ...
+        start[c] += start[c - 1]
+    start[ncells] = n
+    for i in range(n - 1, -1, -1):  # ... and, once its rows are placed from the back, its start
         c = cell_of[i]
-        rows[fill[c]] = i
-        fill[c] += 1
+        start[c] -= 1
+        rows[start[c]] = i
     # Insertion sort by global id inside each cell (a few to a few tens of rows each).
     for c in range(ncells):
         for k in range(start[c] + 1, start[c + 1]):
@@ -109,6 +135,20 @@ def bin_rows(x, ids, origin, cell_size):
                 rows[m + 1] = rows[m]
                 m -= 1
             rows[m + 1] = r
+
+
+@njit(cache=True)
+def _invert(rows, pos):
+    for q in range(rows.shape[0]):
+        pos[rows[q]] = q
+
+
+def bin_rows(x, ids, origin, cell_size):
+    """(cell_of, cell_start, rows, shape) of the rows binned into cells of ``cell_size``."""
+    lo, shape = _cell_range(x, origin, cell_size)
+    n = x.shape[0]
+    cell_of, start, rows = np.empty(n, np.int32), np.empty(int(np.prod(shape)) + 1, np.int32), np.empty(n, np.int32)
+    _bin(x, ids, origin, cell_size, lo, shape, cell_of, start, rows)
     return cell_of, start, rows, shape
 
 
@@ -354,7 +394,7 @@ class NeighbourList:
         flag = self._flag[:n]
         _row_flags(n, n_owned, np.zeros(0, np.bool_) if inert is None else inert[:n], flag)
         if self._buf.shape[0] == 0:
-            self._buf = np.empty(16 * max(n, 1), np.int32)
+            self._buf = np.empty(_first_guess(grid, n), np.int32)
         elif self._buf.shape[0] > 1.3 * self.pairs + 8192:  # shrink to the pairs plus a margin
             self._buf = np.empty(int(1.05 * self.pairs) + 4096, np.int32)
         dim = x.shape[1]
@@ -405,6 +445,14 @@ class NeighbourList:
         return self._full
 
 
+def _first_guess(grid: CellGrid, n: int) -> int:
+    """Room for the first search's pairs: half the rows per occupied cell times the cells of a
+    ball of REACH cells, and a quarter more (it grows by a fifth when short)."""
+    occupied = max(int(np.count_nonzero(np.diff(grid.cell_start))), 1)
+    ball = {1: 2.0 * REACH, 2: np.pi * REACH**2, 3: 4.0 / 3.0 * np.pi * REACH**3}[grid.dim]
+    return int(1.25 * 0.5 * n / occupied * ball * n) + 4096
+
+
 def brute_force_neighbours(x, n_query, radius):
     """Reference neighbour sets by checking every pair (tests only): list of sorted row arrays."""
     out = []
@@ -414,9 +462,7 @@ def brute_force_neighbours(x, n_query, radius):
     return out
 
 
-@njit(cache=True)
 def cell_order(x, ids, n, origin, cell_size):
     """Permutation of rows [0, n) sorting them by (cell, id) for cells of ``cell_size``: rows
     that are neighbours in space end up close in memory."""
-    cell_of, start, rows, shape = bin_rows(x[:n], ids[:n], origin, cell_size)
-    return rows
+    return bin_rows(x[:n], ids[:n], np.ascontiguousarray(origin, dtype=np.float64), float(cell_size))[2]

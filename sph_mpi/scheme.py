@@ -162,7 +162,7 @@ class Momentum(_KernelStage):
         super().__init__(kernel, h)
         self.c0, self.alpha, self.beta, self.nu = float(c0), float(alpha), float(beta), float(nu)
         self._prho2 = np.zeros(0)  # per-row p / rho^2 and 1 / rho: scratch, grown as needed
-        self._irho = np.zeros(0)
+        self._irho = np.zeros(0)  # (empty without laminar viscosity)
         self.g = np.asarray(gravity, float)
         self.walls, self.wall_viscous = walls, bool(walls and no_slip)
         self.gathers = ("x", "v", "m", "rho", "p", "kind") + (("vw",) if walls else ())
@@ -181,7 +181,9 @@ class Momentum(_KernelStage):
         st = s.state
         rows = st.n_total
         if self._prho2.shape[0] < rows:
-            self._prho2, self._irho = np.empty(rows + rows // 8), np.empty(rows + rows // 8)
+            self._prho2 = np.empty(rows + rows // 8)
+            if self.nu:  # 1 / rho is read by the laminar viscosity only
+                self._irho = np.empty(rows + rows // 8)
         wcsph.pressure_over_density2(st["rho"], st["p"], rows, self._prho2, self._irho)
         vw = st["vw"] if self.walls else st["v"]  # no walls: the kernel never reads it
         wcsph.momentum(st["x"], st["v"], vw, st["m"], st["rho"], self._prho2, self._irho, st["kind"], s.nl.half,

@@ -297,10 +297,14 @@ def _wall_state(x, v, rho, p, kind, half, code, dim, sigma, h, n, gravity,
 
 @njit(cache=True, parallel=True)
 def pressure_over_density2(rho, p, n, out_prho2, out_irho):
-    """Per-row p / rho^2 and 1 / rho (rows [0, n)): the pair loop then divides once per pair."""
+    """Per-row p / rho^2 and 1 / rho (rows [0, n)): the pair loop then divides once per pair.
+    An empty ``out_irho`` skips 1 / rho (only the laminar viscosity reads it)."""
+    keep = out_irho.shape[0] > 0
     for i in prange(n):
-        out_irho[i] = 1.0 / rho[i]
-        out_prho2[i] = p[i] * out_irho[i] * out_irho[i]
+        ir = 1.0 / rho[i]
+        if keep:
+            out_irho[i] = ir
+        out_prho2[i] = p[i] * ir * ir
 
 
 @njit(inline="always")
