@@ -3,11 +3,13 @@
     .venv/bin/python benchmarks/memory.py [--case dam_break_2d] [--resolutions 100,200] [--steps 50]
 
 Each size runs in its own process: a tiny run first loads the interpreter, numba, MPI and the
-compiled kernels, then the resident memory (VmRSS) is read before the run is built and after
---steps steps. The difference per particle is what each particle costs; the fixed part every
-run holds (about 200 MiB here, mostly compiled code) is left out. The arrays are listed by owner: the
-particle state (fields x capacity), the neighbour list, the cell grid, stage scratch, and the
-watchdog's copy of the last good state.
+compiled kernels, then the resident memory (VmRSS) is read and its high-water mark reset
+(Linux's clear_refs) before the run is built, and both are read again after --steps steps.
+The differences per particle are what each particle costs, held and at the peak (set-up and
+every step's temporaries included); the fixed part every run holds (about 200 MiB here, mostly
+compiled code) is left out. The arrays are listed by owner: the particle state (fields x
+capacity), the neighbour list, the cell grid, stage scratch, and the watchdog's copy of the
+last good state.
 """
 
 from __future__ import annotations
@@ -32,26 +34,24 @@ def one(case, resolution, steps, sets=()):
     warm.run(max_steps=2)
     del warm
     rss0 = _rss()
+    with open("/proc/self/clear_refs", "w") as f:
+        f.write("5")  # the peak from here on
     sim = Simulation(load_case(case, [f"resolution={resolution}", "output.every=null", *sets]), MPI.COMM_WORLD, None)
     sim.initialise()
     sim.run(max_steps=steps)
-    rss1 = _rss()
+    rss1, hwm = _rss(), _hwm()
     n = sim.counts["fluid"] + sim.counts["wall"]
-    grid_bytes = 0
     arrays = {
         "state": sim.state.nbytes(),
-        "neighbour_list": sim.nl._buf.nbytes + sim.nl._start.nbytes,
-        "stage_scratch": sum(getattr(s, a).nbytes for s in sim.scheme.stages for a in ("_prho2", "_irho", "_v2", "_flag")
-                             if hasattr(s, a)),
-        "watchdog_backup": sum(a.nbytes for a in sim._backup[3].values()) if sim._backup else 0,
+        "neighbour_list": sim.nl._buf.nbytes + sim.nl._start.nbytes + sim.nl._flag.nbytes,
+        "cell_grid": sum(b.nbytes for b in sim.grid._buffers.values()),
+        "stage_scratch": sum(getattr(s, a).nbytes for s in sim.scheme.stages
+                             for a in ("_prho2", "_irho", "_v2", "_pavg", "_acc", "_flag") if hasattr(s, a)),
+        "watchdog_backup": sim._backup.nbytes,
         "watchdog_flags": sim.watchdog._flag.nbytes,
     }
-    from sph_mpi.neighbours import CellGrid
-
-    g = CellGrid(sim.domain.lo, sim.scheme.radius, sim.state["x"], sim.state["id"])
-    grid_bytes = g.cell_of.nbytes + g.cell_start.nbytes + g.rows.nbytes + g.x_sorted.nbytes
-    arrays["cell_grid (transient)"] = grid_bytes
     return {"particles": n, "rss_added": rss1 - rss0, "bytes_per_particle": (rss1 - rss0) / n,
+            "peak_added": hwm - rss0,
             "peak_rss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
             "arrays": arrays, "pairs_per_particle": sim.nl.pairs / max(sim.state.n_owned, 1)}
 
@@ -59,6 +59,11 @@ def one(case, resolution, steps, sets=()):
 def _rss() -> int:
     with open("/proc/self/statm") as f:
         return int(f.read().split()[1]) * resource.getpagesize()
+
+
+def _hwm() -> int:
+    with open("/proc/self/status") as f:
+        return next(int(line.split()[1]) * 1024 for line in f if line.startswith("VmHWM"))
 
 
 def main(argv=None):
@@ -81,17 +86,20 @@ def main(argv=None):
         out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
         runs.append(json.loads(out.strip().splitlines()[-1]))
     small, large = runs[0], runs[-1]
-    marginal = (large["rss_added"] - small["rss_added"]) / (large["particles"] - small["particles"])
+    dn = large["particles"] - small["particles"]
+    marginal = (large["rss_added"] - small["rss_added"]) / dn
+    marginal_peak = (large["peak_added"] - small["peak_added"]) / dn
     for r in runs:
         print(f"{a.case}: {r['particles']} particles added {r['rss_added'] / 2**20:.1f} MiB of resident memory, "
-              f"{r['bytes_per_particle']:.0f} bytes per particle (peak RSS {r['peak_rss'] / 2**20:.0f} MiB)")
-    print(f"  marginal between the sizes: {marginal:.0f} bytes per particle")
+              f"{r['bytes_per_particle']:.0f} bytes per particle; {r['peak_added'] / r['particles']:.0f} at the peak")
+    print(f"  marginal between the sizes: {marginal:.0f} bytes per particle held, {marginal_peak:.0f} at the peak")
     print(f"  arrays held at {large['particles']} particles ({large['pairs_per_particle']:.1f} pairs each), bytes per particle:")
     for k, v in large["arrays"].items():
         print(f"    {k:24s} {v / large['particles']:7.1f}")
     total = sum(large["arrays"].values()) / large["particles"]
     print(f"    {'total':24s} {total:7.1f}")
-    print(json.dumps({"marginal_bytes_per_particle": marginal, "runs": runs}))
+    print(json.dumps({"marginal_bytes_per_particle": marginal, "marginal_peak_bytes_per_particle": marginal_peak,
+                      "runs": runs}))
     return 0
 
 

@@ -17,6 +17,7 @@ next dt. :meth:`Simulation.restore` continues from one on any number of ranks, b
 
 from __future__ import annotations
 
+import ctypes
 import json
 import math
 import os
@@ -41,12 +42,25 @@ from .log import get_logger
 from .neighbours import CellGrid, NeighbourList, cell_order
 from .physics.tvf import transport_velocity
 from .scheme import StepData, build_scheme
-from .watchdog import CAUSE, Watchdog, diagnosis
+from .watchdog import CAUSE, LastGoodState, Watchdog, diagnosis
 
 log = get_logger("driver")
 
 REORDER_EVERY = 25  # steps between re-sorting owned rows by cell (locality only: results do not depend on it)
 STOP_SIGNALS = (signal.SIGTERM, signal.SIGUSR1, signal.SIGINT)
+BUDGET_CHUNK = 1 << 13  # rows per chunk of the energy and momentum sums
+
+
+def _return_freed_heap() -> None:
+    """Give the heap that set-up freed back to the system (glibc's malloc_trim; elsewhere nothing).
+
+    Building the particles frees many temporaries the size of the state; glibc keeps that heap
+    mapped, and a rank would otherwise carry a fifth more resident memory for the whole run.
+    """
+    try:
+        ctypes.CDLL(None).malloc_trim(0)
+    except (OSError, AttributeError):
+        pass
 
 
 class Simulation:
@@ -62,6 +76,7 @@ class Simulation:
         self.dec = Decomposition(self.comm, self.domain)
         self.state = ParticleState(case["dim"], self.scheme.fields, self.scheme.conserved)
         self.nl = NeighbourList()
+        self.grid = None  # the last step's cell grid: the next one reuses its arrays
         self.output_dir = Path(output_dir) if output_dir is not None else None
         self.overwrite = overwrite
         self.t = 0.0
@@ -86,7 +101,7 @@ class Simulation:
         self.wall_weight = par["wall_weight"]
         self.output_fields = self._output_fields()
         self.watchdog = Watchdog(case, self.scheme, self.domain)
-        self._backup = None     # the last state the watchdog passed: (t, step, dt, conserved rows)
+        self._backup = LastGoodState()  # what an unstable run writes as its checkpoint
         self._dt_first = None
         self._budget0 = None    # energy and momentum when this run started
         self.h_reach = 1.2      # variable h: the neighbour list reaches kappa h_reach max(h_i, h_j)
@@ -158,6 +173,7 @@ class Simulation:
         self._run_stages(0.0)
         self.dt = self._next_dt()
         self._budget0 = self.budget()
+        _return_freed_heap()
         self.timers["setup"] += time.perf_counter() - t0
         if self.output_dir is not None:
             self.write_snapshot()
@@ -189,6 +205,8 @@ class Simulation:
         self.t, self.step, self.dt = float(snap.attrs["time"]), int(snap.attrs["step"]), float(snap.attrs["dt"])
         self._distribute(rows)
         self._budget0 = self.budget()
+        del snap, rows
+        _return_freed_heap()
         self.timers["setup"] += time.perf_counter() - t0
         if self.output_dir is not None:
             self._rebuild_series()
@@ -243,7 +261,7 @@ class Simulation:
         self.halo = plan
         t2 = time.perf_counter()
         tm["halo"] += t2 - t1
-        grid = CellGrid(self.domain.lo, radius, st["x"], st["id"])
+        grid = self.grid = CellGrid(self.domain.lo, radius, st["x"], st["id"], reuse=self.grid)
         inert = None if sch.inert_kind is None else st["kind"] == sch.inert_kind
         slabs = numba.get_num_threads()  # one slab of the pair sums per thread
         if sch.variable_h:
@@ -320,19 +338,22 @@ class Simulation:
             self._unstable(f"time step {dt:.4g} s fell below {wd.dt_floor:g} of the first step's "
                            f"{self._dt_first:.4g} s at step {self.step}, t = {self.t:.6g} s")
         if wd.backup_every is not None and self.step % wd.backup_every == 0:
-            self._backup = (self.t, self.step, dt, {k: v.copy() for k, v in st.conserved_owned().items()})
+            self._backup.take(self.t, self.step, dt, st.conserved_owned())
         return dt
 
     def budget(self) -> dict:
         """Total energy and momentum of the fluid (collective): kinetic sum m |v|^2 / 2, potential
         -sum m g . x in the body force, internal sum m u when the scheme carries u."""
         st = self.state
-        fl = st.owned("kind") == FLUID
-        m, v, x = st.owned("m")[fl], st.owned("v")[fl], st.owned("x")[fl]
         g = np.asarray(self.case["physics"]["gravity"], float)
-        local = np.concatenate([[0.5 * (m * (v * v).sum(axis=1)).sum(), -(m * (x @ g)).sum(),
-                                 (m * st.owned("u")[fl]).sum() if "u" in st.names else 0.0,
-                                 (m * np.linalg.norm(v, axis=1)).sum()], (m[:, None] * v).sum(axis=0)])
+        local = np.zeros(4 + st.dim)
+        for lo in range(0, st.n_owned, BUDGET_CHUNK):  # in chunks: no temporaries the size of the state
+            rows = slice(lo, min(lo + BUDGET_CHUNK, st.n_owned))
+            fl = st["kind"][rows] == FLUID
+            m, v, x = st["m"][rows][fl], st["v"][rows][fl], st["x"][rows][fl]
+            local += np.concatenate([[0.5 * (m * (v * v).sum(axis=1)).sum(), -(m * (x @ g)).sum(),
+                                      (m * st["u"][rows][fl]).sum() if "u" in st.names else 0.0,
+                                      (m * np.linalg.norm(v, axis=1)).sum()], (m[:, None] * v).sum(axis=0)])
         tot = self.comm.allreduce(local) if self.comm.size > 1 else local
         return {"kinetic": float(tot[0]), "potential": float(tot[1]), "internal": float(tot[2]),
                 "total": float(tot[0] + tot[1] + tot[2]), "momentum": tot[4:].tolist(),
@@ -343,10 +364,10 @@ class Simulation:
         self.status = "unstable: " + message
         if self.output_dir is not None:
             self.write_snapshot()  # what went wrong, for a look in ParaView
-            if self._backup is not None:
-                t, step, dt, rows = self._backup
-                self.t, self.step, self.dt = t, step, dt
-                self.state.set_owned(rows)
+            if self._backup.held:
+                b = self._backup
+                self.t, self.step, self.dt = b.t, b.step, b.dt
+                self.state.set_owned(b.rows())
                 self.write_checkpoint()
             self.summary(self.step, self.timers.get("stepping", 0.0), self.status)
         raise UnstableError(message)

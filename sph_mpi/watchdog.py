@@ -68,6 +68,40 @@ def scan(x, v, a, rho, kind, n, rho_lo, rho_hi, dom_lo, dom_hi, wall_in_lo, wall
     return worst
 
 
+class LastGoodState:
+    """The owned rows of the last state the watchdog passed, with its t, step and dt.
+
+    Each copy goes into the arrays of the one before (grown by a 32nd when a rank's rows
+    outgrow them), so keeping it costs one copy of the rows and never two.
+    """
+
+    def __init__(self):
+        self._arrays: dict[str, np.ndarray] = {}
+        self.n = 0
+        self.t = self.step = self.dt = None
+
+    @property
+    def held(self) -> bool:
+        return self.t is not None
+
+    def take(self, t: float, step: int, dt: float, rows: dict) -> None:
+        for name, v in rows.items():
+            buf = self._arrays.get(name)
+            if buf is None or buf.shape[0] < v.shape[0]:
+                grow = v.shape[0] // 32 if buf is not None else 0
+                buf = self._arrays[name] = np.empty((v.shape[0] + grow,) + v.shape[1:], v.dtype)
+            buf[: v.shape[0]] = v
+            self.n = v.shape[0]
+        self.t, self.step, self.dt = t, step, dt
+
+    def rows(self) -> dict:
+        return {name: a[: self.n] for name, a in self._arrays.items()}
+
+    @property
+    def nbytes(self) -> int:
+        return sum(a.nbytes for a in self._arrays.values())
+
+
 class Watchdog:
     """The checks a case asks for, with their bounds resolved."""
 
