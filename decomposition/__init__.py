@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from .domain import Domain
-from .exchange import HaloPlan, migrate
+from .exchange import HaloCandidates, HaloPlan, migrate
 from .rcb import RCBTree
 
 __all__ = ["Decomposition", "Domain", "HaloPlan", "RCBTree", "migrate"]
@@ -29,6 +29,7 @@ class Decomposition:
         self.comm = comm
         self.domain = domain
         self.tree = RCBTree.single(domain) if comm.size == 1 else None
+        self._candidates = None  # the halo plan's (rank, shift) candidates for the current boxes
 
     def partition(self, x: np.ndarray, weights: np.ndarray) -> None:
         """Collective: (re)build the boxes so each rank holds an equal share of the weight."""
@@ -45,4 +46,7 @@ class Decomposition:
 
     def halo_plan(self, x: np.ndarray, n_owned: int, radius: float) -> HaloPlan:
         """Collective: the ghost plan for the current owned positions."""
-        return HaloPlan(self.comm, self.tree, self.domain, x, n_owned, radius)
+        c = self._candidates
+        if c is None or c.tree is not self.tree or c.radius != radius:
+            c = self._candidates = HaloCandidates(self.tree, self.domain, self.comm.rank, radius)
+        return HaloPlan(self.comm, self.tree, self.domain, x, n_owned, radius, candidates=c)

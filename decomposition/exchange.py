@@ -109,6 +109,28 @@ def _select_ghost_rows(x, lo, hi, shift):
     return rows, cand
 
 
+class HaloCandidates:
+    """The (rank r, shift s) pairs that can bring this rank's box within ``radius`` of r's box:
+    all (P x number of shifts) box tests at once. They depend on the boxes and the radius
+    only, so a decomposition keeps them from plan to plan until either changes."""
+
+    def __init__(self, tree: RCBTree, domain: Domain, me: int, radius: float):
+        P, dim = tree.nparts, domain.dim
+        shifts = np.vstack([np.zeros((1, dim)), domain.image_shifts()])
+        if P == 1 and len(shifts) == 1:  # one rank, nothing periodic: nobody needs ghosts
+            shifts = shifts[:0]
+        mybox = tree.boxes[me]
+        lo = np.repeat(tree.boxes[:, 0] - radius, len(shifts), axis=0)
+        hi = np.repeat(tree.boxes[:, 1] + radius, len(shifts), axis=0)
+        sh = np.tile(shifts, (P, 1))
+        rk = np.repeat(np.arange(P), len(shifts))
+        keep = ~(np.any(mybox[0] + sh >= hi, axis=1) | np.any(mybox[1] + sh <= lo, axis=1))
+        keep &= ~((rk == me) & ~sh.any(axis=1))  # never to itself unshifted
+        self.lo, self.hi = np.ascontiguousarray(lo[keep]), np.ascontiguousarray(hi[keep])
+        self.shift, self.rank = np.ascontiguousarray(sh[keep]), rk[keep]
+        self.tree, self.radius = tree, radius
+
+
 class HaloPlan:
     """Who gets which of this rank's rows as ghosts, with which periodic shift.
 
@@ -122,28 +144,16 @@ class HaloPlan:
     neighbour within ``radius`` of an owned particle is present as an owned or ghost row.
     """
 
-    def __init__(self, comm, tree: RCBTree, domain: Domain, x: np.ndarray, n_owned: int, radius: float):
+    def __init__(self, comm, tree: RCBTree, domain: Domain, x: np.ndarray, n_owned: int, radius: float,
+                 candidates: "HaloCandidates | None" = None):
         self.comm = comm
         me, P, dim = comm.rank, comm.size, domain.dim
         self.n_owned = n_owned
         x = x[:n_owned]
-        shifts = np.vstack([np.zeros((1, dim)), domain.image_shifts()])
-        if P == 1 and len(shifts) == 1:  # one rank, nothing periodic: nobody needs ghosts
-            shifts = shifts[:0]
-        mybox = tree.boxes[me]
-        # The candidates: (rank r, shift s) pairs that can bring this box within `radius` of r's
-        # box -- every pair at once: (P * number of shifts) box tests.
-        lo = np.repeat(tree.boxes[:, 0] - radius, len(shifts), axis=0)
-        hi = np.repeat(tree.boxes[:, 1] + radius, len(shifts), axis=0)
-        sh = np.tile(shifts, (P, 1))
-        rk = np.repeat(np.arange(P), len(shifts))
-        keep = ~(np.any(mybox[0] + sh >= hi, axis=1) | np.any(mybox[1] + sh <= lo, axis=1))
-        keep &= ~((rk == me) & ~sh.any(axis=1))  # never to itself unshifted
-        c_lo, c_hi, c_shift, c_rank = lo[keep], hi[keep], sh[keep], rk[keep]
-        if len(c_rank):
-            rows, cand = _select_ghost_rows(np.ascontiguousarray(x), np.ascontiguousarray(c_lo),
-                                            np.ascontiguousarray(c_hi), np.ascontiguousarray(c_shift))
-            shift, rank = c_shift[cand], c_rank[cand]
+        c = candidates if candidates is not None else HaloCandidates(tree, domain, me, radius)
+        if len(c.rank):
+            rows, cand = _select_ghost_rows(np.ascontiguousarray(x), c.lo, c.hi, c.shift)
+            shift, rank = c.shift[cand], c.rank[cand]
         else:
             rows, shift, rank = np.zeros(0, np.int64), np.zeros((0, dim)), np.zeros(0, np.int64)
         self_sel = rank == me

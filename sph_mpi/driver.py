@@ -311,7 +311,8 @@ class Simulation:
         limits = sch.dt_limits(st)
         stable = min(limits.values())
         local_dt = stable if sch.dt_fixed is None else sch.dt_fixed
-        load = float(self._weights(st.owned("kind")).sum())
+        walls = int(np.count_nonzero(st.owned("kind") == WALL))
+        load = float(st.n_owned - walls) + self.wall_weight * walls  # what _weights sums to
         cause = self.watchdog.scan(st)
         buf = np.array([local_dt, stable, -load, -float(self._signal_seen), -float(cause)])
         if self.comm.size > 1:

@@ -21,6 +21,8 @@ few computations that need all of a row's neighbours at once.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -47,7 +49,7 @@ class CellGrid:
         self.cell_size = float(radius) / REACH
         self.origin = np.ascontiguousarray(origin, dtype=np.float64)
         lo, self.shape = _cell_range(x, self.origin, self.cell_size)
-        ncells = int(np.prod(self.shape))
+        ncells = math.prod(int(c) for c in self.shape)
         old = reuse._buffers if reuse is not None else {}
         self._buffers = {name: _lend(old.get(name), rows, dtype, tail)
                          for name, rows, dtype, tail in (("cell_of", n, np.int32, ()), ("rows", n, np.int32, ()),
