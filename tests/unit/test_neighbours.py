@@ -128,3 +128,18 @@ def test_slabs_never_let_a_pair_skip_a_slab():
     thin = NeighbourList().build(CellGrid(np.zeros(2), 2.0, x, np.arange(3000, dtype=np.int64)), x, 3000,
                                  radius=2.0, slabs=4)
     assert thin.bounds.tolist() == [0, 1500, 3000]
+
+
+def test_a_reused_grid_bins_exactly_as_a_fresh_one():
+    """Lending the previous grid's arrays changes nothing: same order, offsets and positions,
+    for a smaller and for a larger set of rows (which outgrows the lent arrays)."""
+    rng = np.random.default_rng(23)
+    old = CellGrid(np.zeros(2), 0.1, rng.random((900, 2)), np.arange(900, dtype=np.int64))
+    for n in (500, 2000):
+        x = rng.random((n, 2)) * 1.3
+        ids = rng.permutation(n).astype(np.int64)
+        fresh, lent = CellGrid(np.zeros(2), 0.1, x, ids), CellGrid(np.zeros(2), 0.1, x, ids, reuse=old)
+        for name in ("rows", "pos", "cell_start", "cell_of", "x_sorted"):
+            assert np.array_equal(getattr(fresh, name), getattr(lent, name)), name
+        assert np.array_equal(lent.x_sorted, x[lent.rows]) and np.array_equal(lent.pos[lent.rows], np.arange(n))
+        old = lent
