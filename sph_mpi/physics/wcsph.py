@@ -59,8 +59,9 @@ def density_summation(x, m, kind, half, code, dim, sigma, h, n, rho):
 
 
 @njit(inline="always")
-def _continuity_pair(x, v, m, rho, kind, i, j, code, dim, fac, inv_h, eta2, dch, hydro, gravity):
-    """One pair's d rho/dt terms for i and for j (zero for a row that is not fluid), and W_ij / sigma_d h^-d."""
+def _continuity_pair(x, v, m, rho, kind, i, j, code, dim, fac, inv_h, eta2, dch, hydro, gravity, with_w):
+    """One pair's d rho/dt terms for i and for j (zero for a row that is not fluid), and, with
+    ``with_w``, W_ij / sigma_d h^-d (else 0: a kernel evaluation per pair saved)."""
     r2 = 0.0
     vr = 0.0
     gr = 0.0  # g . (r_j - r_i)
@@ -84,7 +85,7 @@ def _continuity_pair(x, v, m, rho, kind, i, j, code, dim, fac, inv_h, eta2, dch,
         psi = 2.0 * dch * (rho[j] - rho[i] - hydro * gr) * (-r * dw) / (r2 + eta2)
         ci += psi * (m[j] / rho[j])
         cj -= psi * (m[i] / rho[i])
-    return (ci if fi else 0.0), (cj if fj else 0.0), shape(code, dim, q)
+    return (ci if fi else 0.0), (cj if fj else 0.0), (shape(code, dim, q) if with_w else 0.0)
 
 
 @njit(inline="always")
@@ -122,7 +123,7 @@ def _continuity(x, v, m, rho, kind, half, code, dim, sigma, h, n,
             for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
                 j = nbr[k]
                 ci, cj, w = _continuity_pair(x, v, m, rho, kind, i, j, code, dim, fac, inv_h, eta2, dch, hydro,
-                                             gravity)
+                                             gravity, with_number_density)
                 drho[j] += cj
                 if with_number_density and kind[j] == FLUID:
                     rhon[j] += w
@@ -137,7 +138,7 @@ def _continuity(x, v, m, rho, kind, half, code, dim, sigma, h, n,
             for k in range(start[q], start[q + 1]):
                 j = nbr[k]
                 ci, cj, w = _continuity_pair(x, v, m, rho, kind, i, j, code, dim, fac, inv_h, eta2, dch, hydro,
-                                             gravity)
+                                             gravity, with_number_density)
                 s += ci
                 sw += w
                 if k < split:  # a partner in the next slab got its terms in phase 1
