@@ -29,15 +29,21 @@ class MPIResult:
         return f"rc={self.returncode}\n--- stdout\n{self.stdout[-4000:]}\n--- stderr\n{self.stderr[-4000:]}"
 
 
+def mpirun_env(extra: dict | None = None) -> dict:
+    """The environment a launched ``mpirun`` gets: Python's copy of this process's environment,
+    passed explicitly. Inheriting the C environment instead would hand it the PMIx variables an
+    in-process MPI singleton sets (a unit test that builds a Simulation on COMM_WORLD), and such
+    an mpirun exits 1 without a word."""
+    return {**os.environ, **(extra or {})}
+
+
 def run_mpi(nranks: int, args: list[str], timeout: float = 120, env: dict | None = None,
             check: bool = True, cwd: str | os.PathLike | None = None) -> MPIResult:
     """Run ``mpirun -n nranks python ARGS...``; a run past ``timeout`` fails the calling test
     with its name and the command (a deadlock must fail fast, never hang CI)."""
     cmd = ["mpirun", "-n", str(nranks), sys.executable, *map(str, args)]
-    full_env = dict(os.environ)
-    full_env.update(env or {})
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                         env=full_env, cwd=cwd, start_new_session=True)
+                         env=mpirun_env(env), cwd=cwd, start_new_session=True)
     try:
         out, err = p.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:

@@ -1,5 +1,6 @@
 """Snapshots people can open and runs that survive: XDMF, checkpoints, restart, signals, crashes."""
 
+import contextlib
 import json
 import os
 import signal
@@ -11,7 +12,7 @@ import xml.etree.ElementTree as ET
 import h5py
 import numpy as np
 import pytest
-from conftest import ROOT, run_cli
+from conftest import ROOT, mpirun_env, run_cli
 
 from sph_mpi.io import read_snapshot
 
@@ -102,13 +103,14 @@ def test_periodic_checkpoints_rotate(tmp_path):
 def _start(ranks, out, *extra):
     cmd = ["mpirun", "-n", str(ranks), sys.executable, "-m", "sph_mpi", "dam_break_2d", *SMALL,
            "--output", str(out), "-q", *extra]
-    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=mpirun_env(),
+                            start_new_session=True)
 
 
 def _wait_for(out, pattern, count, proc, timeout=90):
     t0 = time.time()
     while len(list(out.glob(pattern))) < count:
-        assert proc.poll() is None, proc.communicate()
+        assert proc.poll() is None, (proc.returncode, proc.communicate(), sorted(p.name for p in out.glob("*")))
         assert time.time() - t0 < timeout, "the run did not get going"
         time.sleep(0.05)
 
@@ -140,7 +142,8 @@ def test_a_batch_time_limit_signal_checkpoints_and_the_run_continues_bitwise(tmp
     assert len(ranks) == 2, ranks
     os.kill(ranks[1], getattr(signal, "SIG" + sig))  # one rank first: the others must follow
     time.sleep(0.2)
-    os.kill(ranks[0], getattr(signal, "SIG" + sig))
+    with contextlib.suppress(ProcessLookupError):  # it may have followed, checkpointed and exited already
+        os.kill(ranks[0], getattr(signal, "SIG" + sig))
     stdout, stderr = p.communicate(timeout=60)
     assert p.returncode == 0, stdout + stderr
     summary = json.loads((out / "summary.json").read_text())
