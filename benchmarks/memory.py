@@ -43,8 +43,8 @@ def one(case, resolution, steps, sets=()):
     n = sim.counts["fluid"] + sim.counts["wall"]
     arrays = {
         "state": sim.state.nbytes(),
-        "neighbour_list": sim.nl._buf.nbytes + sim.nl._start.nbytes + sim.nl._flag.nbytes,
-        "cell_grid": sum(b.nbytes for b in sim.grid._buffers.values()),
+        "neighbour_list": sim.nl.nbytes,
+        "cell_grid": sim.grid.nbytes,
         "stage_scratch": sum(getattr(s, a).nbytes for s in sim.scheme.stages
                              for a in ("_prho2", "_irho", "_v2", "_pavg", "_acc", "_flag") if hasattr(s, a)),
         "watchdog_backup": sim._backup.nbytes,

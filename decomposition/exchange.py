@@ -70,6 +70,16 @@ def migrate(comm, dest: np.ndarray, arrays: dict[str, np.ndarray]) -> dict[str, 
     return out
 
 
+@njit(cache=True, inline="always")
+def _inside(x, i, lo, hi, shift, c, dim):
+    """x[i] + shift[c] lies strictly inside the box (lo[c], hi[c])."""
+    for d in range(dim):
+        y = x[i, d] + shift[c, d]
+        if not (y > lo[c, d] and y < hi[c, d]):
+            return False
+    return True
+
+
 @njit(cache=True)
 def _select_ghost_rows(x, lo, hi, shift):
     """Rows whose position + shift[c] lies strictly inside (lo[c], hi[c]), for every candidate c.
@@ -81,13 +91,7 @@ def _select_ghost_rows(x, lo, hi, shift):
     counts = np.zeros(nc + 1, np.int64)
     for i in range(n):
         for c in range(nc):
-            inside = True
-            for d in range(dim):
-                y = x[i, d] + shift[c, d]
-                if not (y > lo[c, d] and y < hi[c, d]):
-                    inside = False
-                    break
-            if inside:
+            if _inside(x, i, lo, hi, shift, c, dim):
                 counts[c + 1] += 1
     for c in range(nc):
         counts[c + 1] += counts[c]
@@ -96,13 +100,7 @@ def _select_ghost_rows(x, lo, hi, shift):
     cand = np.empty(counts[nc], np.int64)
     for i in range(n):
         for c in range(nc):
-            inside = True
-            for d in range(dim):
-                y = x[i, d] + shift[c, d]
-                if not (y > lo[c, d] and y < hi[c, d]):
-                    inside = False
-                    break
-            if inside:
+            if _inside(x, i, lo, hi, shift, c, dim):
                 rows[fill[c]] = i
                 cand[fill[c]] = c
                 fill[c] += 1

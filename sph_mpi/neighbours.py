@@ -65,6 +65,12 @@ class CellGrid:
         self.span = 2 * REACH + 1  # cells in each contiguous run along the last axis
 
 
+    @property
+    def nbytes(self) -> int:
+        """Bytes held by the grid's arrays (lent on to the next grid)."""
+        return sum(b.nbytes for b in self._buffers.values())
+
+
 def _lend(buf, rows, dtype, tail):
     """``buf`` if it holds ``rows`` rows, else a new array with an eighth more."""
     if buf is None or buf.shape[0] < rows:
@@ -434,6 +440,11 @@ class NeighbourList:
     @property
     def pairs(self) -> int:
         return int(self.nbr.shape[0])
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes held by the search buffer, the offsets and the row flags (not the grid's order)."""
+        return self._buf.nbytes + self._start.nbytes + self._flag.nbytes
 
     def full(self) -> GatherList:
         """The gather view (built once per search, for the kernels that need every neighbour of

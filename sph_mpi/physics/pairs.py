@@ -43,10 +43,7 @@ def separation(x, i, j, dim):
 @njit(inline="always")
 def shape_of_pair(x, i, j, code, dim, inv_h):
     """f(|r_i - r_j| / h): the kernel's shape at a pair's distance (W_ij = sigma_d h^-d f)."""
-    r2 = 0.0
-    for d in range(dim):
-        dx = x[i, d] - x[j, d]
-        r2 += dx * dx
+    r2 = separation(x, i, j, dim)[3]
     return shape(code, dim, np.sqrt(r2) * inv_h)
 
 
