@@ -197,8 +197,13 @@ def main(argv=None) -> int:
             print(f"sph-mpi: case error: {exc}", file=sys.stderr, flush=True)
         return EXIT_CASE
     except FileNotFoundError as exc:
-        if _comm().rank == 0:
-            print(f"sph-mpi: error: {exc}", file=sys.stderr, flush=True)
+        # A missing file is seen by the rank that looked for it, not necessarily by all: on
+        # several ranks the others may be waiting for it in a collective call, so end the job.
+        comm = _comm()
+        where = f"rank {comm.rank}: " if comm.size > 1 else ""
+        print(f"sph-mpi: {where}error: {exc}", file=sys.stderr, flush=True)
+        if comm.size > 1:
+            comm.Abort(1)
         return 1
 
 

@@ -494,10 +494,19 @@ class Simulation:
         self.comm.Barrier()
 
     def _prepare_output(self) -> None:
+        """Rank 0 creates the folder and writes case.yaml; its verdict is every rank's, so a folder
+        that cannot be made (a file in the way, no permission) stops all ranks with one line
+        instead of leaving the others waiting for rank 0."""
+        problem = None
         if self.comm.rank == 0:
-            self.output_dir.mkdir(parents=True, exist_ok=True)
-            (self.output_dir / "case.yaml").write_text(dump_case(self.case))
-        self.comm.Barrier()
+            try:
+                self.output_dir.mkdir(parents=True, exist_ok=True)
+                (self.output_dir / "case.yaml").write_text(dump_case(self.case))
+            except OSError as exc:
+                problem = f"--output: cannot write to {self.output_dir}: {exc.strerror or exc}"
+        problem = self.comm.bcast(problem)
+        if problem is not None:
+            raise CaseError(problem)
 
     def snapshot_fields(self) -> dict[str, np.ndarray]:
         return {FIELDS[f].dataset: self.state.owned(f) for f in self.output_fields}

@@ -93,6 +93,18 @@ def test_restart_keeps_physics_but_may_change_output_and_end(tmp_path):
     assert summary["status"] == "completed" and abs(summary["time"] - 0.002) < 1e-12
 
 
+@pytest.mark.parametrize("ranks", [1, 2])
+def test_an_output_folder_that_cannot_be_made_stops_every_rank_with_one_line(tmp_path, ranks):
+    """Rank 0 makes the folder; when it cannot (here a file stands in the way), every rank stops
+    with exit 2 instead of waiting for rank 0 (this hung on 2 ranks once)."""
+    (tmp_path / "afile").write_text("")
+    out = tmp_path / "afile" / "run"
+    r = run_cli(ranks, "dam_break_2d", *SMALL, "--steps", "1", "--output", out, "-q", check=False, timeout=60)
+    assert r.returncode == 2, r
+    said = [line for line in r.stderr.splitlines() if line.startswith("sph-mpi:")]
+    assert said == [f"sph-mpi: case error: --output: cannot write to {out}: Not a directory"], r
+
+
 def test_periodic_checkpoints_rotate(tmp_path):
     out = tmp_path / "run"
     run_cli(1, "poiseuille_2d", "--steps", "50", "--set", "output.checkpoint_every=10", "--set",
