@@ -409,10 +409,10 @@ def _cross_checks(c: dict) -> None:
     for i, b in enumerate(c["particles"]):
         for key in ("lo", "hi"):
             if key in b:
-                for d in range(dim):
-                    if c["domain"]["periodic"][d] and not lo[d] <= b[key][d] <= hi[d]:
-                        _fail(f"particles[{i}].{key}[{d}]", f"{b[key][d]} lies outside the periodic "
-                              f"domain [{lo[d]}, {hi[d]}]")
+                for d in range(dim):  # (a particle outside the domain would stop the run at step 0)
+                    if not lo[d] <= b[key][d] <= hi[d]:
+                        _fail(f"particles[{i}].{key}[{d}]", f"{b[key][d]} lies outside the "
+                              f"{'periodic ' if c['domain']['periodic'][d] else ''}domain [{lo[d]}, {hi[d]}]")
         if "lo" in b and "hi" in b:
             for d in range(dim):
                 if not b["hi"][d] > b["lo"][d]:

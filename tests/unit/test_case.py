@@ -38,6 +38,8 @@ def test_every_bundled_case_validates_and_round_trips(name):
     (lambda d: d["particles"][0].update(type="fluid_blok"),
      "particles[0].type: unknown builder 'fluid_blok' (did you mean 'fluid_block'?)"),
     (lambda d: d["particles"][1].update(sides=["x-", "w+"]), "particles[1].sides: 'w+' is not a side"),
+    (lambda d: d["particles"][0].update(hi=[1.0, 6.0]),
+     "particles[0].hi[1]: 6.0 lies outside the domain [-0.3, 4.3]"),
     (lambda d: d["physics"].update(density="summation"), "physics.delta_sph: density diffusion needs"),
     (lambda d: d["domain"].update(hi=[4.3, -1.0]), "domain.hi[1]: must be > domain.lo[1]"),
     (lambda d: d["physics"].update(gravity=[0.0, float("nan")]), "physics.gravity[1]: must be a finite number"),
