@@ -33,7 +33,7 @@ from mpi4py import MPI
 
 from .case import check_restart_compatible, dump_case, parse_yaml, validate
 from .decomposition import Decomposition, Domain
-from .errors import CaseError, UnstableError
+from .errors import CaseError, UnstableError, make_output_folder
 from .fields import FIELDS, FLUID, WALL, ParticleState
 from .integrator import drift, kick_scalar, kick_vector
 from .io import SnapshotError, read_snapshot, slab, write_snapshot
@@ -500,8 +500,10 @@ class Simulation:
         problem = None
         if self.comm.rank == 0:
             try:
-                self.output_dir.mkdir(parents=True, exist_ok=True)
+                make_output_folder(self.output_dir)
                 (self.output_dir / "case.yaml").write_text(dump_case(self.case))
+            except CaseError as exc:
+                problem = str(exc)
             except OSError as exc:
                 problem = f"--output: cannot write to {self.output_dir}: {exc.strerror or exc}"
         problem = self.comm.bcast(problem)

@@ -21,6 +21,19 @@ class CaseError(ValueError):
     exit_status = EXIT_CASE
 
 
+def make_output_folder(path) -> "Path":
+    """``path`` as a folder that exists (parents made); a folder that cannot be made (a file in
+    the way, no permission, a read-only file system) is a CaseError naming it."""
+    from pathlib import Path
+
+    path = Path(path)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise CaseError(f"--output: cannot write to {path}: {exc.strerror or exc}") from None
+    return path
+
+
 class UnstableError(RuntimeError):
     """The watchdog stopped a run (exit status 3); the message is the diagnosis."""
 

@@ -17,10 +17,10 @@ import csv
 import glob
 import json
 import os
-from pathlib import Path
 
 import numpy as np
 
+from .errors import make_output_folder
 from .study import run_one
 
 TG_RE1E4 = ["physics.transport_velocity=null", "physics.viscosity.nu=1e-4", "resolution=32", "time.end=1.0",
@@ -98,8 +98,7 @@ def _spacing(run_dir, case):
 def stability(output, only=None, log=print):
     from .case import load_case
 
-    output = Path(output)
-    output.mkdir(parents=True, exist_ok=True)
+    output = make_output_folder(output)
     rows = []
     for name, case_name, sets, why, steps, expected in SUITE:
         if only and name not in only:

@@ -27,10 +27,9 @@ import os
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 from .case import load_case
-from .errors import EXIT_CASE, CaseError
+from .errors import EXIT_CASE, CaseError, make_output_folder
 from .reference import evaluate
 
 
@@ -73,8 +72,7 @@ def orders(rows, metric):
 
 
 def study(case_name, resolutions, ranks_list, vary, sets, output, timeout=3600, log=print):
-    output = Path(output)
-    output.mkdir(parents=True, exist_ok=True)
+    output = make_output_folder(output)
     key, values = (None, [None]) if vary is None else vary
     base = load_case(case_name, list(sets))  # validates the case and the overrides up front
     has_reference = base.get("reference") is not None

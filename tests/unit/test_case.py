@@ -112,3 +112,8 @@ def test_cli_bad_case_is_one_line_exit_2_and_writes_nothing(tmp_path):
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
     r = _cli("nothere.yaml", cwd=tmp_path)
     assert r.returncode == 2 and "no such case file: nothere.yaml" in r.stderr
+    (tmp_path / "afile").write_text("")
+    for cmd in (["study", "dam_break_2d", "--resolution", "10"], ["stability"]):
+        r = _cli(*cmd, "--output", str(tmp_path / "afile" / "x"), cwd=tmp_path)
+        assert r.returncode == 2 and r.stderr.strip().splitlines() == [
+            f"sph-mpi: case error: --output: cannot write to {tmp_path / 'afile' / 'x'}: Not a directory"], r.stderr
