@@ -142,8 +142,8 @@ def write_snapshot(comm, path: str | os.PathLike, fields: dict[str, np.ndarray],
     try:
         writer(comm, tmp, arrays, off, total, step, time, dim, attrs)
     except BaseException as exc:
-        if comm.size > 1:
-            _abort_inside_collective(comm, exc)
+        if comm.size > 1 or writer is _write_mpio:
+            _abort_inside_collective(comm, path, exc)
         raise
 
     comm.Barrier()  # every rank has closed the file: now, and only now, it may get its name
@@ -177,16 +177,19 @@ def _rows_io(d: h5py.Dataset, start: int, buf: np.ndarray, write: bool, collecti
     (d.id.write if write else d.id.read)(mspace, fspace, buf, dxpl=dxpl)
 
 
-def _abort_inside_collective(comm, exc: BaseException) -> None:
+def _abort_inside_collective(comm, path: str, exc: BaseException) -> None:
     """End the job: an error on one rank inside collective HDF5 calls cannot be raised normally.
 
     The other ranks are waiting inside a collective write (and closing the file is collective
     too), so they can never learn of it: raising would hang the job. The file still has its
-    temporary name, so no partial snapshot is ever visible under a final name.
+    temporary name, so no partial snapshot is ever visible under a final name. On one rank the
+    mpio file whose write failed (a full disk) stays open inside HDF5, and closing it at exit,
+    inside MPI_Finalize, crashes the process: the abort ends it with status 1 instead.
     """
     import sys
 
-    print(f"sph-mpi: rank {comm.rank}: error: snapshot write failed: {exc}", file=sys.stderr, flush=True)
+    where = f"rank {comm.rank}: " if comm.size > 1 else ""
+    print(f"sph-mpi: {where}error: writing {os.path.basename(path)} failed: {exc}", file=sys.stderr, flush=True)
     comm.Abort(1)
 
 

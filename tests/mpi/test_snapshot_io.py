@@ -33,9 +33,15 @@ def test_read_whole_file_on_one_process(tmp_path):
     assert s.fields["position"].shape == (6, 3)
 
 
-@pytest.mark.parametrize("how", ["dtype", "raise"])
-def test_failing_rank_leaves_no_final_file(tmp_path, how):
-    r = run_script(2, "snapshot_fail.py", tmp_path, how, check=False, timeout=60)
+@pytest.mark.parametrize("ranks,how", [(2, "dtype"), (2, "raise"), (1, "raise")])
+def test_failing_rank_leaves_no_final_file(tmp_path, ranks, how):
+    r = run_script(ranks, "snapshot_fail.py", tmp_path, how, check=False, timeout=60)
     assert r.returncode != 0
-    assert "rank 1" in r.stderr
     assert not [f for f in os.listdir(tmp_path) if f.endswith(".h5")], os.listdir(tmp_path)
+    if ranks > 1:
+        assert "rank 1" in r.stderr
+    else:  # one line, no traceback, and no crash at exit (a full disk once ended in a segfault)
+        assert r.returncode == 1, r
+        first = r.stderr.splitlines()[0]
+        assert first == "sph-mpi: error: writing snap.h5 failed: injected failure in the middle of a write", r
+        assert "Traceback" not in r.stderr, r

@@ -2,7 +2,8 @@
 
 argv: DIR HOW
   dtype   rank 1 offers a field with another dtype (caught before any collective call)
-  raise   rank 1 raises inside the collective write, after the file is open
+  raise   the last rank raises inside the collective write, after the file is open (as a full
+          disk does; on one rank too)
 """
 
 import sys
@@ -20,7 +21,7 @@ n = 4
 fields = {"id": np.arange(n, dtype=np.int64), "density": np.ones(n)}
 if how == "dtype" and comm.rank == 1:
     fields["density"] = np.ones(n, dtype=np.float32)
-if how == "raise" and comm.rank == 1:
+if how == "raise" and comm.rank == comm.size - 1:
     real = snap._rows_io
 
     def failing(*a, **k):
