@@ -30,6 +30,11 @@ class Builder:
         """The kept points among candidates [start, stop): x, v, rho (and p where known)."""
         raise NotImplementedError
 
+    def kept(self) -> int:
+        """How many points :meth:`points` keeps in all, found without making them (at most
+        :meth:`size`; here the candidates, where a builder keeps them all or cannot count cheaply)."""
+        return self.size()
+
 
 def _counts(lo, hi, dx):
     return np.maximum(1, np.rint((np.asarray(hi) - np.asarray(lo)) / dx).astype(np.int64))
@@ -135,6 +140,14 @@ class Walls(Builder):
 
     def size(self):
         return int(np.prod(self.counts))
+
+    def kept(self):
+        """The outer box's lattice less its points inside [lo, hi], counted axis by axis."""
+        inside = 1
+        for d, c in enumerate(self.counts):
+            x = self.outer_lo[d] + (np.arange(c) + 0.5) * self.dx
+            inside *= int(np.count_nonzero((x >= self.lo[d]) & (x <= self.hi[d])))
+        return self.size() - inside
 
     def points(self, start, stop):
         x = _lattice(self.outer_lo, self.counts, self.dx, start, stop,

@@ -63,6 +63,53 @@ def _return_freed_heap() -> None:
         pass
 
 
+def _available_memory() -> int | None:
+    """Bytes this process may still take (Linux): the node's MemAvailable, or less where its
+    control group has a limit (a batch job's --mem); None where neither can be read."""
+    found = []
+    try:
+        with open("/proc/meminfo") as f:
+            found += [int(line.split()[1]) * 1024 for line in f if line.startswith("MemAvailable:")]
+    except (OSError, ValueError, IndexError):
+        pass
+    headroom = _cgroup_headroom()
+    if headroom is not None:
+        found.append(headroom)
+    return min(found) if found else None
+
+
+def _cgroup_headroom() -> int | None:
+    """limit - usage of this process's memory control group (v2 or v1), None without a limit."""
+    root = Path("/sys/fs/cgroup")
+    try:
+        lines = Path("/proc/self/cgroup").read_text().splitlines()
+    except OSError:
+        return None
+    for line in lines:
+        _, controllers, path = line.split(":", 2)
+        if controllers == "":  # v2: one hierarchy
+            files, bases = ("memory.max", "memory.current"), (root / path.lstrip("/"), root)
+        elif "memory" in controllers.split(","):
+            files, bases = ("memory.limit_in_bytes", "memory.usage_in_bytes"), (
+                root / "memory" / path.lstrip("/"), root / "memory")
+        else:
+            continue
+        for base in bases:  # inside a container its own group is mounted as the root
+            try:
+                limit, usage = ((base / f).read_text().strip() for f in files)
+            except OSError:
+                continue
+            if limit == "max" or int(limit) >= 1 << 60:
+                break  # no limit here
+            return max(int(limit) - int(usage), 0)
+    return None
+
+
+# A lower bound of what a run holds per particle, in multiples of the state's row: the state,
+# the watchdog's copy, the cell grid and the neighbour list (measured 3.0-3.4 in 2D).
+MEMORY_ROWS_AT_LEAST = 2.0
+
+
 class Simulation:
     """One run of one case on a communicator."""
 
@@ -114,6 +161,32 @@ class Simulation:
     def _weights(self, kind: np.ndarray) -> np.ndarray:
         return np.where(kind == WALL, self.wall_weight, 1.0)
 
+    def _check_memory(self, rows: int) -> None:
+        """Refuse, before anything is built, a run that cannot fit in memory (collective).
+
+        A resolution mistyped by a factor of ten would otherwise end minutes into the set-up in
+        the kernel's OOM killer, without a word. The bound is a floor (the state's row times
+        MEMORY_ROWS_AT_LEAST), so a run it refuses could never have fitted.
+        """
+        comm = self.comm
+        per_rank = -(-rows // comm.size)
+        if comm.size > 1:
+            node = comm.Split_type(MPI.COMM_TYPE_SHARED)
+            here = node.size
+            node.Free()
+        else:
+            here = 1
+        need = per_rank * here * MEMORY_ROWS_AT_LEAST * self.state.row_bytes()
+        avail = _available_memory()
+        mine = (need / avail if avail else 0.0, need, avail or 0, here)
+        worst = max(comm.allgather(mine)) if comm.size > 1 else mine
+        if worst[0] > 1.0:
+            _, need, avail, here = worst
+            gib = 1024.0**3
+            raise CaseError(f"resolution {self.case['resolution']} gives {rows:.3g} particles: at least "
+                            f"{need / gib:.3g} GiB on a node running {here} of {comm.size} rank(s), which has "
+                            f"{avail / gib:.3g} GiB available; use more nodes or a lower resolution")
+
     def _initial_rows(self) -> dict[str, np.ndarray]:
         """This rank's slab of every builder, with ids from an exclusive scan of kept counts."""
         comm, sch = self.comm, self.scheme
@@ -161,6 +234,7 @@ class Simulation:
     def initialise(self) -> None:
         """Build the initial particles, partition them, and evaluate the rates at t = 0."""
         t0 = time.perf_counter()
+        self._check_memory(sum(b.kept() for b in self.scheme.builders))
         if self.output_dir is not None:
             self._claim_output()
             self._prepare_output()

@@ -99,6 +99,10 @@ class ParticleState:
         if rows > self._cap:
             self._allocate(max(rows + rows // 16 + 16, (5 * self._cap) // 4))
 
+    def row_bytes(self) -> int:
+        """Bytes one row takes in every field of the state."""
+        return sum(np.dtype(FIELDS[n].dtype).itemsize * (self.dim if FIELDS[n].vector else 1) for n in self.names)
+
     @property
     def n_total(self) -> int:
         return self.n_owned + self.n_ghost

@@ -105,6 +105,19 @@ def test_an_output_folder_that_cannot_be_made_stops_every_rank_with_one_line(tmp
     assert said == [f"sph-mpi: case error: --output: cannot write to {out}: Not a directory"], r
 
 
+@pytest.mark.parametrize("ranks", [1, 2])
+def test_a_run_that_cannot_fit_in_memory_is_refused_before_anything_is_built(tmp_path, ranks):
+    """A resolution mistyped by a factor of ten would end in the OOM killer without a word."""
+    out = tmp_path / "run"
+    r = run_cli(ranks, "dam_break_2d", "--set", "resolution=200000", "--output", out, "-q", check=False, timeout=60)
+    assert r.returncode == 2, r
+    said = [line for line in r.stderr.splitlines() if line.startswith("sph-mpi:")]
+    assert len(said) == 1 and said[0].startswith("sph-mpi: case error: resolution 200000 gives 8e+10 particles: "
+                                                 "at least "), r
+    assert "GiB available; use more nodes or a lower resolution" in said[0], r
+    assert not out.exists()
+
+
 def test_periodic_checkpoints_rotate(tmp_path):
     out = tmp_path / "run"
     run_cli(1, "poiseuille_2d", "--steps", "50", "--set", "output.checkpoint_every=10", "--set",
