@@ -269,6 +269,7 @@ class Simulation:
         if not snap.attrs.get("checkpoint"):
             raise CaseError(f"--restart: {path} is a snapshot, not a checkpoint (use checkpoint_*.h5)")
         check_restart_compatible(validate(parse_yaml(snap.attrs["case"], str(path))), self.case)
+        self._check_memory(snap.total)  # on fewer ranks than wrote it, a run may no longer fit
         by_dataset = {FIELDS[f].dataset: f for f in self.state.conserved}
         rows = {by_dataset[k]: v for k, v in snap.fields.items() if k in by_dataset}
         missing = set(self.state.conserved) - set(rows)
