@@ -86,6 +86,8 @@ def _cgroup_headroom() -> int | None:
     except OSError:
         return None
     for line in lines:
+        if line.count(":") < 2:
+            continue
         _, controllers, path = line.split(":", 2)
         if controllers == "":  # v2: one hierarchy
             files, bases = ("memory.max", "memory.current"), (root / path.lstrip("/"), root)
@@ -97,11 +99,11 @@ def _cgroup_headroom() -> int | None:
         for base in bases:  # inside a container its own group is mounted as the root
             try:
                 limit, usage = ((base / f).read_text().strip() for f in files)
-            except OSError:
+                if limit == "max" or int(limit) >= 1 << 60:
+                    break  # no limit here
+                return max(int(limit) - int(usage), 0)
+            except (OSError, ValueError):
                 continue
-            if limit == "max" or int(limit) >= 1 << 60:
-                break  # no limit here
-            return max(int(limit) - int(usage), 0)
     return None
 
 
