@@ -84,6 +84,21 @@ class FluidBlock(Builder):
     def size(self):
         return int(np.prod(self.counts))
 
+    def kept(self):
+        """Without a wave every candidate; with one, column by column along axis 0 (the surface
+        varies along it only): the lattice heights below that column's surface (up to rounding
+        for a point exactly on it)."""
+        if not self.wave:
+            return self.size()
+        x0 = self.lo[0] + (np.arange(self.counts[0]) + 0.5) * self.dx
+        probe = np.zeros((len(x0), len(self.lo)))
+        probe[:, 0] = x0
+        below = np.ceil((self._surface(probe) - self.lo[-1]) / self.dx - 0.5)
+        per_column = np.clip(below, 0, self.counts[-1]).astype(np.int64)
+        if len(self.lo) == 1:
+            return int(np.count_nonzero(per_column))
+        return int(per_column.sum()) * int(np.prod(self.counts[1:-1]))
+
     def _surface(self, x):
         """Height of the free surface above each point (last axis)."""
         if not self.wave:

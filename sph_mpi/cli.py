@@ -81,16 +81,21 @@ def _say(comm, *lines, file=None):
 
 def describe(case: dict, scheme) -> list[str]:
     """What ``--check`` prints: the resolved setup, the stages in order and the fields."""
-    from .fields import FIELDS, WALL
+    from .driver import MEMORY_ROWS_AT_LEAST
+    from .fields import FIELDS, WALL, ParticleState
 
     counts = {"fluid": 0, "wall": 0}
-    for b in scheme.builders:
-        n = len(b.points(0, b.size())["x"])
-        counts["wall" if b.kind == WALL else "fluid"] += n
+    for b in scheme.builders:  # counted, not built: --check answers at any resolution
+        counts["wall" if b.kind == WALL else "fluid"] += b.kept()
+    n = counts["fluid"] + counts["wall"]
+    row = ParticleState(case["dim"], scheme.fields, scheme.conserved).row_bytes()
     lines = [f"case {case['name']}: {case['dim']}D, resolution {case['resolution']} "
              f"(dx = {scheme.dx:.4g} m), h = {scheme.h:.4g} m, kernel {scheme.kernel.name}, "
              f"support {scheme.radius:.4g} m",
              f"particles: {counts['fluid']} fluid, {counts['wall']} wall",
+             f"memory: {row} bytes per particle in the state; a 2D run holds 3.0-3.4x that (benchmarks/memory.py), "
+             f"never under {MEMORY_ROWS_AT_LEAST:g}x: {MEMORY_ROWS_AT_LEAST * row * n / 1024.0**3:.3g} GiB "
+             "over all ranks",
              "stages, in order:"]
     lines += [f"  {i + 1:2d}. {s}" for i, s in enumerate(scheme.describe())]
     lines.append("fields (conserved = migrated and checkpointed):")

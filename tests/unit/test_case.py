@@ -1,5 +1,6 @@
 """Case files: validation with key paths, close matches, --set, safe YAML, bundled cases."""
 
+import json
 import subprocess
 import sys
 
@@ -117,3 +118,18 @@ def test_cli_bad_case_is_one_line_exit_2_and_writes_nothing(tmp_path):
         r = _cli(*cmd, "--output", str(tmp_path / "afile" / "x"), cwd=tmp_path)
         assert r.returncode == 2 and r.stderr.strip().splitlines() == [
             f"sph-mpi: case error: --output: cannot write to {tmp_path / 'afile' / 'x'}: Not a directory"], r.stderr
+
+
+@pytest.mark.parametrize("name", ["standing_wave_2d", "dam_break_3d"])
+def test_check_counts_the_particles_a_run_builds_without_building_them(tmp_path, name):
+    r = _cli(name, "--check", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    counted = r.stdout.splitlines()[1]
+    out = tmp_path / "run"
+    r = _cli(name, "--steps", "0", "--output", str(out), "-q", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    assert counted == f"particles: {s['fluid_particles']} fluid, {s['wall_particles']} wall"
+    # a resolution no machine could hold is still only counted (it would need terabytes to build)
+    r = _cli("dam_break_2d", "--check", "--set", "resolution=100000", cwd=tmp_path)
+    assert r.returncode == 0 and "particles: 20000000000 fluid, 3600018 wall" in r.stdout, r.stderr
