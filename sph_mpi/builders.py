@@ -93,10 +93,11 @@ class FluidBlock(Builder):
         x0 = self.lo[0] + (np.arange(self.counts[0]) + 0.5) * self.dx
         probe = np.zeros((len(x0), len(self.lo)))
         probe[:, 0] = x0
-        below = np.ceil((self._surface(probe) - self.lo[-1]) / self.dx - 0.5)
+        surface = self._surface(probe)
+        if len(self.lo) == 1:  # the height is the one axis: a point is kept below its surface
+            return int(np.count_nonzero(x0 < surface))
+        below = np.ceil((surface - self.lo[-1]) / self.dx - 0.5)
         per_column = np.clip(below, 0, self.counts[-1]).astype(np.int64)
-        if len(self.lo) == 1:
-            return int(np.count_nonzero(per_column))
         return int(per_column.sum()) * int(np.prod(self.counts[1:-1]))
 
     def _surface(self, x):
