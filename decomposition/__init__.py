@@ -42,6 +42,8 @@ class Decomposition:
         """Collective: every row goes to the rank whose box holds ``arrays[position]``.
 
         Returns the new rows, or None when this rank's rows are unchanged."""
+        if self.comm.size == 1:
+            return None  # the one box is the whole domain (owners() is 0 everywhere)
         return migrate(self.comm, self.owners(arrays[position]), arrays)
 
     def halo_plan(self, x: np.ndarray, n_owned: int, radius: float) -> HaloPlan:

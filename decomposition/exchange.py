@@ -149,6 +149,9 @@ class HaloPlan:
         self.n_owned = n_owned
         x = x[:n_owned]
         c = candidates if candidates is not None else HaloCandidates(tree, domain, me, radius)
+        if P == 1 and not len(c.rank):  # one rank, nothing periodic: no ghosts, every step
+            self._nothing_to_exchange(dim)
+            return
         if len(c.rank):
             rows, cand = _select_ghost_rows(np.ascontiguousarray(x), c.lo, c.hi, c.shift)
             shift, rank = c.shift[cand], c.rank[cand]
@@ -169,6 +172,16 @@ class HaloPlan:
         self.recv_off = np.concatenate([[0], np.cumsum(self.recv_counts)]) + len(self.self_rows)
         self.n_ghost = int(len(self.self_rows) + self.recv_counts.sum())
         self.peers = [r for r in range(P) if self.send_counts[r] or self.recv_counts[r]]
+
+    def _nothing_to_exchange(self, dim: int) -> None:
+        """The plan the general construction gives without candidates on one rank, made directly
+        (a dozen numpy calls on empty arrays cost more than the rest of a small case's halo)."""
+        self.self_rows = self.send_rows = np.zeros(0, np.int64)
+        self.self_shift = self.send_shift = np.zeros((0, dim))
+        self.send_counts, self.recv_counts = np.zeros(1, np.int64), np.zeros(1, np.int64)
+        self.send_off, self.recv_off = np.zeros(2, np.int64), np.zeros(2, np.int64)
+        self.n_ghost = 0
+        self.peers = []
 
     @property
     def n_sent(self) -> int:
