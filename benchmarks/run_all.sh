@@ -19,6 +19,7 @@ record "$R/throughput_2d.md" $py benchmarks/throughput.py --resolutions 50,100,1
 record "$R/throughput_3d.md" $py benchmarks/throughput.py --case dam_break_3d --resolutions 10,16,24 --steps 30 --repeats 2
 record "$R/memory.md" $py benchmarks/memory.py --resolutions 100,250
 record "$R/memory_no_backup.md" $py benchmarks/memory.py --resolutions 100,250 --set watchdog.backup_every=null
+record "$R/memory_3d.md" $py benchmarks/memory.py --case dam_break_3d --resolutions 16,28
 record "$R/scaling_2cores.md" $py benchmarks/scaling.py --ranks 1,2 --rounds 3 --steps 100 --ceiling
 record "$R/io_bandwidth.md" mpirun -n 2 $py benchmarks/io_bandwidth.py
 if [ -x .venv-pysph/bin/python ]; then

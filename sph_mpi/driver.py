@@ -108,7 +108,8 @@ def _cgroup_headroom() -> int | None:
 
 
 # A lower bound of what a run holds per particle, in multiples of the state's row: the state,
-# the watchdog's copy, the cell grid and the neighbour list (measured 3.0-3.4 in 2D).
+# the watchdog's copy, the cell grid and the neighbour list (measured: 3.0-3.4 in 2D, 2.9-3.3 in
+# 3D, held to peak, benchmarks/results/memory*.md).
 MEMORY_ROWS_AT_LEAST = 2.0
 
 
