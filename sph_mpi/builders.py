@@ -58,6 +58,11 @@ def _lattice(lo, counts, dx, start, stop, keep=None):
     return np.concatenate(parts)
 
 
+def _axis_centres(lo, count, dx):
+    """The lattice's centres lo + (i + 1/2) dx along one axis (as _lattice_points places them)."""
+    return lo + (np.arange(count) + 0.5) * dx
+
+
 def _lattice_points(lo, counts, dx, start, stop):
     idx = np.arange(start, stop, dtype=np.int64)
     x = np.empty((stop - start, len(counts)))
@@ -90,7 +95,7 @@ class FluidBlock(Builder):
         for a point exactly on it)."""
         if not self.wave:
             return self.size()
-        x0 = self.lo[0] + (np.arange(self.counts[0]) + 0.5) * self.dx
+        x0 = _axis_centres(self.lo[0], self.counts[0], self.dx)
         probe = np.zeros((len(x0), len(self.lo)))
         probe[:, 0] = x0
         surface = self._surface(probe)
@@ -161,7 +166,7 @@ class Walls(Builder):
         """The outer box's lattice less its points inside [lo, hi], counted axis by axis."""
         inside = 1
         for d, c in enumerate(self.counts):
-            x = self.outer_lo[d] + (np.arange(c) + 0.5) * self.dx
+            x = _axis_centres(self.outer_lo[d], c, self.dx)
             inside *= int(np.count_nonzero((x >= self.lo[d]) & (x <= self.hi[d])))
         return self.size() - inside
 

@@ -82,13 +82,13 @@ def _say(comm, *lines, file=None):
 def describe(case: dict, scheme) -> list[str]:
     """What ``--check`` prints: the resolved setup, the stages in order and the fields."""
     from .driver import MEMORY_ROWS_AT_LEAST
-    from .fields import FIELDS, WALL, ParticleState
+    from .fields import FIELDS, WALL, row_bytes
 
     counts = {"fluid": 0, "wall": 0}
     for b in scheme.builders:  # counted, not built: --check answers at any resolution
         counts["wall" if b.kind == WALL else "fluid"] += b.kept()
     n = counts["fluid"] + counts["wall"]
-    row = ParticleState(case["dim"], scheme.fields, scheme.conserved).row_bytes()
+    row = row_bytes(case["dim"], scheme.fields)
     lines = [f"case {case['name']}: {case['dim']}D, resolution {case['resolution']} "
              f"(dx = {scheme.dx:.4g} m), h = {scheme.h:.4g} m, kernel {scheme.kernel.name}, "
              f"support {scheme.radius:.4g} m",

@@ -33,7 +33,7 @@ from mpi4py import MPI
 
 from .case import check_restart_compatible, dump_case, parse_yaml, validate
 from .decomposition import Decomposition, Domain
-from .errors import CaseError, UnstableError, make_output_folder
+from .errors import CaseError, UnstableError, make_output_folder, unwritable
 from .fields import FIELDS, FLUID, WALL, ParticleState
 from .integrator import drift, kick_scalar, kick_vector
 from .io import SnapshotError, read_snapshot, slab, write_snapshot
@@ -583,7 +583,7 @@ class Simulation:
             except CaseError as exc:
                 problem = str(exc)
             except OSError as exc:
-                problem = f"--output: cannot write to {self.output_dir}: {exc.strerror or exc}"
+                problem = str(unwritable(self.output_dir, exc))
         problem = self.comm.bcast(problem)
         if problem is not None:
             raise CaseError(problem)

@@ -21,6 +21,11 @@ class CaseError(ValueError):
     exit_status = EXIT_CASE
 
 
+def unwritable(path, exc: OSError) -> CaseError:
+    """The case error for an output folder that cannot be made or written to."""
+    return CaseError(f"--output: cannot write to {path}: {exc.strerror or exc}")
+
+
 def make_output_folder(path) -> "Path":
     """``path`` as a folder that exists (parents made); a folder that cannot be made (a file in
     the way, no permission, a read-only file system) is a CaseError naming it."""
@@ -30,7 +35,7 @@ def make_output_folder(path) -> "Path":
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise CaseError(f"--output: cannot write to {path}: {exc.strerror or exc}") from None
+        raise unwritable(path, exc) from None
     return path
 
 

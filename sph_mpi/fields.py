@@ -65,6 +65,11 @@ def field(name: str) -> Field:
         raise KeyError(f"no field {name!r} is registered (known: {', '.join(FIELDS)})") from None
 
 
+def row_bytes(dim: int, names) -> int:
+    """Bytes one particle takes in the fields ``names`` (each counted once)."""
+    return sum(np.dtype(FIELDS[n].dtype).itemsize * (dim if FIELDS[n].vector else 1) for n in dict.fromkeys(names))
+
+
 class ParticleState:
     """Arrays of the fields a run uses, grown in place (capacity doubles) as rows are added."""
 
@@ -101,7 +106,7 @@ class ParticleState:
 
     def row_bytes(self) -> int:
         """Bytes one row takes in every field of the state."""
-        return sum(np.dtype(FIELDS[n].dtype).itemsize * (self.dim if FIELDS[n].vector else 1) for n in self.names)
+        return row_bytes(self.dim, self.names)
 
     @property
     def n_total(self) -> int:
