@@ -45,8 +45,7 @@ def one(case, resolution, steps, sets=()):
         "state": sim.state.nbytes(),
         "neighbour_list": sim.nl.nbytes,
         "cell_grid": sim.grid.nbytes,
-        "stage_scratch": sum(getattr(s, a).nbytes for s in sim.scheme.stages
-                             for a in ("_prho2", "_irho", "_v2", "_pavg", "_acc", "_flag") if hasattr(s, a)),
+        "stage_scratch": sim.scratch.nbytes + sum(s._flag.nbytes for s in sim.scheme.stages if hasattr(s, "_flag")),
         "watchdog_backup": sim._backup.nbytes,
         "watchdog_flags": sim.watchdog._flag.nbytes,
     }

@@ -41,7 +41,7 @@ from .io.xdmf import SnapshotEntry, write_xdmf
 from .log import get_logger
 from .neighbours import CellGrid, NeighbourList, cell_order
 from .physics.tvf import transport_velocity
-from .scheme import StepData, build_scheme
+from .scheme import Scratch, StepData, build_scheme
 from .watchdog import CAUSE, LastGoodState, Watchdog, diagnosis
 
 log = get_logger("driver")
@@ -126,6 +126,7 @@ class Simulation:
         self.dec = Decomposition(self.comm, self.domain)
         self.state = ParticleState(case["dim"], self.scheme.fields, self.scheme.conserved)
         self.nl = NeighbourList()
+        self.scratch = Scratch()  # the stages' per-row temporaries, one set for all
         self.grid = None  # the last step's cell grid: the next one reuses its arrays
         self.output_dir = Path(output_dir) if output_dir is not None else None
         self.overwrite = overwrite
@@ -362,7 +363,7 @@ class Simulation:
                     tm["halo"] += time.perf_counter() - t0
                     continue
                 stage, on_ghosts = item[1], item[2]
-                stage.run(StepData(st, self.nl, st.n_total if on_ghosts else st.n_owned, dt, self.t))
+                stage.run(StepData(st, self.nl, st.n_total if on_ghosts else st.n_owned, dt, self.t, self.scratch))
                 tm[stage.name] += time.perf_counter() - t0
                 if stage.reports:
                     code = stage.status()

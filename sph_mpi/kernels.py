@@ -163,6 +163,35 @@ def shape_slope(code, dim, q):
     return s
 
 
+@njit(cache=True, inline="always")
+def slope_over_q(code, dim, q):
+    """f'(q) / q, for q > 0: grad_i W_ij = sigma_d / h^(d+2) (f'(q) / q) r_ij.
+
+    The pair loops take the gradient in this form because for the Wendland kernels f'(q) / q is
+    a polynomial: the division by r that grad W = W'(r) r_ij / r costs per pair is gone (a
+    division is as slow as the rest of a kernel evaluation). The splines divide where they must.
+    """
+    if code == WENDLAND_C2:
+        if q >= 2.0:
+            return 0.0
+        t = 1.0 - 0.5 * q
+        if dim == 1:
+            return -3.0 * t * t
+        return -5.0 * t * t * t
+    if code == WENDLAND_C4:
+        if q >= 2.0:
+            return 0.0
+        t = 1.0 - 0.5 * q
+        if dim == 1:
+            t4 = t * t * t * t
+            return -3.5 * t4 * (1.0 + 2.0 * q)
+        t5 = t * t * t * t * t
+        return -(14.0 / 3.0) * t5 * (1.0 + 2.5 * q)
+    if code == CUBIC_SPLINE and q < 1.0:
+        return -3.0 + 2.25 * q
+    return shape_slope(code, dim, q) / q
+
+
 @njit(cache=True)
 def _w_many(code, dim, sigma, h, r, out):
     fac = sigma / h**dim

@@ -25,16 +25,42 @@ from .physics import gas, shifting, tvf, wcsph
 EOS_CODES = {"linear": wcsph.EOS_LINEAR, "tait": wcsph.EOS_TAIT}
 
 
+class Scratch:
+    """Per-row float64 buffers that a stage may use during its ``run`` only (p / rho^2, m / rho,
+    partial sums). Stages run one after another, so one set serves them all: a run holds the
+    largest scratch any one stage needs, not the sum. Each slot grows by an eighth when short."""
+
+    def __init__(self):
+        self._slots: dict[int, np.ndarray] = {}
+
+    def rows(self, slot: int, rows: int, width: int = 0) -> np.ndarray:
+        """Slot ``slot`` as a (rows,) array, or (rows, width) when width > 0. Contents are left
+        from whichever stage used the slot last: a stage writes before it reads."""
+        size = rows * max(width, 1)
+        buf = self._slots.get(slot)
+        if buf is None or buf.shape[0] < size:
+            buf = self._slots[slot] = np.empty(size + size // 8)
+        return buf[:size].reshape((rows, width)) if width else buf[:size]
+
+    @property
+    def nbytes(self) -> int:
+        return sum(b.nbytes for b in self._slots.values())
+
+
+EMPTY = np.zeros(0)  # what a kernel gets for a scratch array it will not read
+
+
 @dataclass
 class StepData:
     """What a stage sees: the state, the neighbour list (its half list, and the gather view of
-    the owned rows on demand), and the step."""
+    the owned rows on demand), the step, and the scheme's scratch."""
 
     state: object
     nl: object
     n: int          # rows to compute: n_owned, or n_total for a per-row stage run on ghosts too
     dt: float
     t: float
+    scratch: Scratch = field(default_factory=Scratch)
 
 
 class Stage:
@@ -96,8 +122,9 @@ class Continuity(_KernelStage):
     def run(self, s):
         st = s.state
         rhon = st["rhon"] if self.number_density else st["drho"]  # unused without the flag
+        vol = s.scratch.rows(0, st.n_total) if self.delta else EMPTY
         wcsph.continuity(st["x"], st["v"], st["m"], st["rho"], st["kind"], s.nl.half, *self.kargs, s.n,
-                         self.delta, self.c0, self.rho0, self.g, st["drho"], self.number_density, rhon)
+                         self.delta, self.c0, self.rho0, self.g, st["drho"], self.number_density, rhon, vol)
 
 
 class CloseDensity(Stage):
@@ -161,8 +188,6 @@ class Momentum(_KernelStage):
     def __init__(self, kernel, h, c0, alpha, beta, nu, gravity, walls, no_slip):
         super().__init__(kernel, h)
         self.c0, self.alpha, self.beta, self.nu = float(c0), float(alpha), float(beta), float(nu)
-        self._prho2 = np.zeros(0)  # per-row p / rho^2 and 1 / rho: scratch, grown as needed
-        self._irho = np.zeros(0)  # (empty without laminar viscosity)
         self.g = np.asarray(gravity, float)
         self.walls, self.wall_viscous = walls, bool(walls and no_slip)
         self.gathers = ("x", "v", "m", "rho", "p", "kind") + (("vw",) if walls else ())
@@ -180,13 +205,11 @@ class Momentum(_KernelStage):
     def run(self, s):
         st = s.state
         rows = st.n_total
-        if self._prho2.shape[0] < rows:
-            self._prho2 = np.empty(rows + rows // 8)
-            if self.nu:  # 1 / rho is read by the laminar viscosity only
-                self._irho = np.empty(rows + rows // 8)
-        wcsph.pressure_over_density2(st["rho"], st["p"], rows, self._prho2, self._irho)
+        prho2 = s.scratch.rows(0, rows)
+        irho = s.scratch.rows(1, rows) if self.nu else EMPTY  # 1 / rho: the laminar viscosity's only
+        wcsph.pressure_over_density2(st["rho"], st["p"], rows, prho2, irho)
         vw = st["vw"] if self.walls else st["v"]  # no walls: the kernel never reads it
-        wcsph.momentum(st["x"], st["v"], vw, st["m"], st["rho"], self._prho2, self._irho, st["kind"], s.nl.half,
+        wcsph.momentum(st["x"], st["v"], vw, st["m"], st["rho"], prho2, irho, st["kind"], s.nl.half,
                        *self.kargs, s.n, self.alpha, self.beta, self.c0, self.nu, self.wall_viscous,
                        self.g, st["a"])
 
@@ -219,8 +242,6 @@ class MomentumTVF(_KernelStage):
         self.walls, self.wall_viscous = walls, bool(walls and no_slip)
         self.volume = volume  # the density that gives particle volumes V = m / rho
         self.gathers = ("x", "v", "vt", "m", volume, "p", "kind") + (("vw",) if walls else ())
-        self._v2 = np.zeros(0)  # per-row V^2: scratch
-        self._pavg = np.zeros((0, 2))  # per-row neighbour-mean pressure (and its count): scratch
 
     def describe(self):
         return (f"momentum_tvf: pressure{' - neighbour average (BQL 2009)' if self.subtract_average else ''}, "
@@ -230,15 +251,14 @@ class MomentumTVF(_KernelStage):
     def run(self, s):
         st = s.state
         vw = st["vw"] if self.walls else st["v"]
-        if self._v2.shape[0] < st.n_total:
-            self._v2 = np.empty(st.n_total + st.n_total // 8)
-        tvf.volume_squared(st["m"], st[self.volume], st.n_total, self._v2)
-        if self.subtract_average:
-            if self._pavg.shape[0] < st.n_total:
-                self._pavg = np.empty((st.n_total + st.n_total // 8, 2))
+        v2 = s.scratch.rows(0, st.n_total)  # V^2 per row
+        tvf.volume_squared(st["m"], st[self.volume], st.n_total, v2)
+        pavg = EMPTY.reshape(0, 2)
+        if self.subtract_average:  # the neighbour-mean pressure of each row, and its count
+            pavg = s.scratch.rows(1, st.n_total, 2)
             # on every row: a pair's term for row j uses j's own average
-            tvf.neighbour_mean_pressure(st["p"], s.nl.half, st.n_total, self._pavg)
-        tvf.momentum_tvf(st["x"], st["v"], st["vt"], vw, st["m"], st[self.volume], self._v2, st["p"], self._pavg,
+            tvf.neighbour_mean_pressure(st["p"], s.nl.half, st.n_total, pavg)
+        tvf.momentum_tvf(st["x"], st["v"], st["vt"], vw, st["m"], st[self.volume], v2, st["p"], pavg,
                          st["kind"], s.nl.half, *self.kargs, s.n, self.nu, self.pb, self.wall_viscous,
                          self.subtract_average, self.g, st["a"], st["at"])
 
@@ -253,7 +273,6 @@ class ParticleShifting(_KernelStage):
         super().__init__(kernel, h)
         self.dx, self.A, self.R, self.surface = float(dx), spec["coefficient"], spec["anti_clumping"], \
             spec["surface_threshold"]
-        self._acc = np.zeros((0, 7))  # per-row sums: scratch
 
     def describe(self):
         return (f"particle_shifting (Lind 2012; A {self.A:g}, R {self.R:g}, free surface below "
@@ -261,10 +280,9 @@ class ParticleShifting(_KernelStage):
 
     def run(self, s):
         st = s.state
-        if self._acc.shape[0] < st.n_total:
-            self._acc = np.empty((st.n_total + st.n_total // 8, 7))
+        acc = s.scratch.rows(0, st.n_total, 7)  # per-row sums
         shifting.shifting_velocity(st["x"], st["v"], st["m"], st["rho"], st["kind"], s.nl.half, *self.kargs, s.n,
-                                   self.dx, self.A, self.R, self.surface, self._acc, st["vs"])
+                                   self.dx, self.A, self.R, self.surface, acc, st["vs"])
 
 
 class DensityAndSmoothingLength(_KernelStage):

@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit, prange
 
 from ..fields import FLUID, WALL
-from ..kernels import shape, shape_slope
+from ..kernels import shape, shape_slope, slope_over_q
 from ..specialise import by_dimension
 from .pairs import add_vector, later_split, separation, shape_of_pair
 
@@ -59,9 +59,10 @@ def density_summation(x, m, kind, half, code, dim, sigma, h, n, rho):
 
 
 @njit(inline="always")
-def _continuity_pair(x, v, m, rho, kind, i, j, code, dim, fac, inv_h, eta2, dch, hydro, gravity, with_w):
+def _continuity_pair(x, v, m, vol, rho, kind, i, j, code, dim, fac_h, inv_h, eta2, dch, hydro, gravity, with_w):
     """One pair's d rho/dt terms for i and for j (zero for a row that is not fluid), and, with
-    ``with_w``, W_ij / sigma_d h^-d (else 0: a kernel evaluation per pair saved)."""
+    ``with_w``, W_ij / sigma_d h^-d (else 0: a kernel evaluation per pair saved). ``vol`` is
+    m / rho per row."""
     r2 = 0.0
     vr = 0.0
     gr = 0.0  # g . (r_j - r_i)
@@ -72,25 +73,24 @@ def _continuity_pair(x, v, m, rho, kind, i, j, code, dim, fac, inv_h, eta2, dch,
         gr -= gravity[d] * dx
     if r2 == 0.0:
         return 0.0, 0.0, 0.0
-    r = np.sqrt(r2)
-    q = r * inv_h
-    dw = fac * shape_slope(code, dim, q)  # W'(r) < 0
-    vgw = vr * dw / r                     # v_ij . grad_i W_ij = v_ji . grad_j W_ji
+    q = np.sqrt(r2) * inv_h
+    gw = fac_h * slope_over_q(code, dim, q)  # grad_i W_ij = gw r_ij, gw < 0
+    vgw = vr * gw                             # v_ij . grad_i W_ij = v_ji . grad_j W_ji
     fi = kind[i] == FLUID
     fj = kind[j] == FLUID
     ci = m[j] * vgw
     cj = m[i] * vgw
     if dch > 0.0 and fi and fj:
         # (rho_j - rho_i - rho^H_ji) (r_ji . grad_i W_ij) / (r^2 + eta^2): antisymmetric in i, j
-        psi = 2.0 * dch * (rho[j] - rho[i] - hydro * gr) * (-r * dw) / (r2 + eta2)
-        ci += psi * (m[j] / rho[j])
-        cj -= psi * (m[i] / rho[i])
+        psi = 2.0 * dch * (rho[j] - rho[i] - hydro * gr) * (-r2 * gw) / (r2 + eta2)
+        ci += psi * vol[j]
+        cj -= psi * vol[i]
     return (ci if fi else 0.0), (cj if fj else 0.0), (shape(code, dim, q) if with_w else 0.0)
 
 
 @njit(inline="always")
 def _continuity(x, v, m, rho, kind, half, code, dim, sigma, h, n,
-                delta, c0, rho0, gravity, drho, with_number_density, rhon):
+                delta, c0, rho0, gravity, drho, with_number_density, rhon, vol):
     """d rho_i / dt = sum_j m_j (v_i - v_j) . grad_i W_ij  [+ delta-SPH diffusion]  (fluid rows).
 
     With delta > 0, the density diffusion of Molteni & Colagrossi (2009) with the hydrostatic
@@ -104,9 +104,12 @@ def _continuity(x, v, m, rho, kind, half, code, dim, sigma, h, n,
 
     With ``with_number_density`` the same pass also gives rhon_i = m_i sum_j W_ij (the
     transport-velocity formulation's particle volumes), sparing a second walk of the neighbours.
+
+    ``vol`` is scratch for V = m / rho of every row (a division per row, not two per pair); it
+    may be empty without the diffusion.
     """
     order, pos, bounds, start, nbr = half
-    fac = sigma / h ** (dim + 1)
+    fac_h = sigma / h ** (dim + 2)
     inv_h = 1.0 / h
     eta2 = 0.01 * h * h
     dch = delta * h * c0
@@ -114,6 +117,8 @@ def _continuity(x, v, m, rho, kind, half, code, dim, sigma, h, n,
     w0 = shape(code, dim, 0.0)
     for i in prange(order.shape[0]):
         drho[i] = 0.0
+        if dch > 0.0:
+            vol[i] = m[i] / rho[i]
         if with_number_density:
             rhon[i] = w0 if kind[i] == FLUID else 0.0  # the particle's own W(0) first
     for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
@@ -122,8 +127,8 @@ def _continuity(x, v, m, rho, kind, half, code, dim, sigma, h, n,
             i = order[q]
             for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
                 j = nbr[k]
-                ci, cj, w = _continuity_pair(x, v, m, rho, kind, i, j, code, dim, fac, inv_h, eta2, dch, hydro,
-                                             gravity, with_number_density)
+                ci, cj, w = _continuity_pair(x, v, m, vol, rho, kind, i, j, code, dim, fac_h, inv_h, eta2, dch,
+                                             hydro, gravity, with_number_density)
                 drho[j] += cj
                 if with_number_density and kind[j] == FLUID:
                     rhon[j] += w
@@ -137,8 +142,8 @@ def _continuity(x, v, m, rho, kind, half, code, dim, sigma, h, n,
             sw = rhon[i] if with_number_density else 0.0
             for k in range(start[q], start[q + 1]):
                 j = nbr[k]
-                ci, cj, w = _continuity_pair(x, v, m, rho, kind, i, j, code, dim, fac, inv_h, eta2, dch, hydro,
-                                             gravity, with_number_density)
+                ci, cj, w = _continuity_pair(x, v, m, vol, rho, kind, i, j, code, dim, fac_h, inv_h, eta2, dch,
+                                             hydro, gravity, with_number_density)
                 s += ci
                 sw += w
                 if k < split:  # a partner in the next slab got its terms in phase 1
@@ -309,40 +314,43 @@ def pressure_over_density2(rho, p, n, out_prho2, out_irho):
 
 
 @njit(inline="always")
-def _momentum_pair(x, v, vw, m, rho, prho2, irho, kind, i, j, code, dim, fac, inv_h, eta2, h,
+def _momentum_pair(x, v, vw, m, rho, prho2, irho, kind, i, j, code, dim, fac_h, inv_h, eta2, h,
                    alpha, beta, c0, nu, wall_viscous):
-    """One pair's accelerations of i and of j (zero for a row that is not fluid)."""
+    """One pair's accelerations of i and of j (zero for a row that is not fluid).
+
+    A pair costs one square root and at most one division: 1 / ((r^2 + eta^2)(rho_i + rho_j))
+    gives both 1 / (r^2 + eta^2) and 1 / rho_bar."""
     d0, d1, d2, r2 = separation(x, i, j, dim)
-    if r2 == 0.0:
-        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     fi = kind[i] == FLUID
     fj = kind[j] == FLUID
-    r = np.sqrt(r2)
-    gw = fac * shape_slope(code, dim, r * inv_h) / r  # grad_i W_ij = gw r_ij
+    # grad_i W_ij = gw r_ij; zero for two particles at one point (every term below carries gw)
+    gw = fac_h * slope_over_q(code, dim, np.sqrt(r2) * inv_h) if r2 > 0.0 else 0.0
     pij = prho2[i] + prho2[j]
     visc = 0.0
     w0 = 0.0  # v_ij, with the wall velocity for a wall row
     w1 = 0.0
     w2 = 0.0
     if (fi and fj) or wall_viscous:
-        ui = v if fi else vw
-        uj = v if fj else vw
-        w0 = ui[i, 0] - uj[j, 0]
+        # scalar selects: choosing between the arrays v and vw per pair costs reference counts
+        w0 = (v[i, 0] if fi else vw[i, 0]) - (v[j, 0] if fj else vw[j, 0])
         vr = w0 * d0
         if dim > 1:
-            w1 = ui[i, 1] - uj[j, 1]
+            w1 = (v[i, 1] if fi else vw[i, 1]) - (v[j, 1] if fj else vw[j, 1])
             vr += w1 * d1
         if dim > 2:
-            w2 = ui[i, 2] - uj[j, 2]
+            w2 = (v[i, 2] if fi else vw[i, 2]) - (v[j, 2] if fj else vw[j, 2])
             vr += w2 * d2
+        e2 = r2 + eta2
+        rr = rho[i] + rho[j]
+        inv = 1.0 / (e2 * rr)
         if alpha > 0.0:
             # computed for every pair and kept only for approaching ones: a select, not a
             # branch (whether a pair approaches is random in a disordered flow)
-            mu = h * vr / (r2 + eta2)
-            av = (-alpha * c0 * mu + beta * mu * mu) / (0.5 * (rho[i] + rho[j]))
+            mu = h * vr * (rr * inv)                          # h v_ij . r_ij / (r^2 + eta^2)
+            av = (-alpha * c0 * mu + beta * mu * mu) * (2.0 * e2 * inv)  # / rho_bar
             pij += av if vr < 0.0 else 0.0
         if nu > 0.0:
-            visc = nu * (irho[i] + irho[j]) * gw * r2 / (r2 + eta2)
+            visc = nu * (irho[i] + irho[j]) * gw * r2 * (rr * inv)
     s = -pij * gw
     f0 = s * d0 + visc * w0  # the pair's push on i per unit mass of j; j gets -f per unit mass of i
     f1 = s * d1 + visc * w1
@@ -370,7 +378,7 @@ def _momentum(x, v, vw, m, rho, prho2, irho, kind, half, code, dim, sigma, h, n,
     conserved to round-off.
     """
     order, pos, bounds, start, nbr = half
-    fac = sigma / h ** (dim + 1)
+    fac_h = sigma / h ** (dim + 2)
     inv_h = 1.0 / h
     eta2 = 0.01 * h * h
     for i in prange(order.shape[0]):
@@ -382,7 +390,7 @@ def _momentum(x, v, vw, m, rho, prho2, irho, kind, half, code, dim, sigma, h, n,
             i = order[q]
             for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
                 j = nbr[k]
-                _, _, _, c0j, c1j, c2j = _momentum_pair(x, v, vw, m, rho, prho2, irho, kind, i, j, code, dim, fac,
+                _, _, _, c0j, c1j, c2j = _momentum_pair(x, v, vw, m, rho, prho2, irho, kind, i, j, code, dim, fac_h,
                                                         inv_h, eta2, h, alpha, beta, c0, nu, wall_viscous)
                 add_vector(a, j, dim, c0j, c1j, c2j)
     for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
@@ -397,7 +405,7 @@ def _momentum(x, v, vw, m, rho, prho2, irho, kind, half, code, dim, sigma, h, n,
             for k in range(start[q], start[q + 1]):
                 j = nbr[k]
                 c0i, c1i, c2i, c0j, c1j, c2j = _momentum_pair(x, v, vw, m, rho, prho2, irho, kind, i, j, code, dim,
-                                                              fac, inv_h, eta2, h, alpha, beta, c0, nu, wall_viscous)
+                                                              fac_h, inv_h, eta2, h, alpha, beta, c0, nu, wall_viscous)
                 a0 += c0i
                 a1 += c1i
                 a2 += c2i
@@ -426,9 +434,9 @@ def _momentum_variant(dim):
 def _continuity_variant(dim):
     @njit(cache=True, parallel=True)
     def continuity_d(x, v, m, rho, kind, half, code, sigma, h, n, delta, c0, rho0, gravity, drho,
-                     with_number_density, rhon):
+                     with_number_density, rhon, vol):
         _continuity(x, v, m, rho, kind, half, code, dim, sigma, h, n, delta, c0, rho0, gravity, drho,
-                    with_number_density, rhon)
+                    with_number_density, rhon, vol)
     return continuity_d
 
 

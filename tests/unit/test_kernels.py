@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from sph_mpi.kernels import KERNELS, get_kernel
+from sph_mpi.kernels import KERNELS, get_kernel, shape_slope, slope_over_q
 
 ALL = [(name, dim) for name in KERNELS for dim in (1, 2, 3)]
 
@@ -61,3 +61,13 @@ def test_gradient_matches_finite_differences(name, dim):
 def test_unknown_kernel_is_a_clear_error():
     with pytest.raises(ValueError, match="unknown kernel 'gauss'"):
         get_kernel("gauss", 2)
+
+
+@pytest.mark.parametrize("name,dim", ALL)
+def test_slope_over_q_is_the_slope_divided_by_q(name, dim):
+    """The pair loops' division-free gradient factor f'(q) / q agrees with f'(q) / q itself."""
+    k = get_kernel(name, dim)
+    q = np.concatenate([np.linspace(1e-3, 1.2 * k.kappa, 4001), [0.5, 1.0, 2.0, k.kappa]])
+    got = np.array([slope_over_q(k.code, dim, v) for v in q])
+    want = np.array([shape_slope(k.code, dim, v) / v for v in q])
+    assert np.allclose(got, want, rtol=1e-13, atol=1e-15)

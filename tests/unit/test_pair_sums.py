@@ -55,7 +55,7 @@ def _momentum(c, nl, k):
 def _continuity(c, nl, k):
     drho, rhon = np.zeros(len(c["x"])), np.zeros(len(c["x"]))
     wcsph.continuity(c["x"], c["v"], c["m"], c["rho"], c["kind"], nl.half, k.code, 2, k.sigma, H, len(drho),
-                     0.1, 30.0, 1000.0, G, drho, True, rhon)
+                     0.1, 30.0, 1000.0, G, drho, True, rhon, np.empty(len(drho)))
     return {"drho": drho, "rhon": rhon}
 
 

@@ -61,7 +61,7 @@ def test_continuity_with_delta_sph_matches_brute_force():
     delta, c0, rho0, gamma = 0.1, 30.0, 1000.0, 7.0
     out = np.zeros(len(c["x"]))
     wcsph.continuity(c["x"], c["v"], c["m"], c["rho"], c["kind"], nl.half, k.code, 2, k.sigma, h,
-                     len(out), delta, c0, rho0, G, out, False, out)
+                     len(out), delta, c0, rho0, G, out, False, out, np.empty(len(out)))
     rij, r, _, dw = pairs(c["x"], k, h)
     with np.errstate(invalid="ignore", divide="ignore"):
         gradw = np.where(r[..., None] > 0, dw[..., None] * rij / r[..., None], 0.0)
