@@ -8,8 +8,8 @@ compiled kernels, then the resident memory (VmRSS) is read and its high-water ma
 The differences per particle are what each particle costs, held and at the peak (set-up and
 every step's temporaries included); the fixed part every run holds (about 200 MiB here, mostly
 compiled code) is left out. The arrays are listed by owner: the particle state (fields x
-capacity), the neighbour list, the cell grid, stage scratch, and the watchdog's copy of the
-last good state.
+capacity), the neighbour list, the cell grid, the scratch (the search's positions in cell
+order, then the stages' temporaries), and the watchdog's copy of the last good state.
 """
 
 from __future__ import annotations
@@ -45,7 +45,7 @@ def one(case, resolution, steps, sets=()):
         "state": sim.state.nbytes(),
         "neighbour_list": sim.nl.nbytes,
         "cell_grid": sim.grid.nbytes,
-        "stage_scratch": sim.scratch.nbytes + sum(s._flag.nbytes for s in sim.scheme.stages if hasattr(s, "_flag")),
+        "scratch": sim.scratch.nbytes + sum(s._flag.nbytes for s in sim.scheme.stages if hasattr(s, "_flag")),
         "watchdog_backup": sim._backup.nbytes,
         "watchdog_flags": sim.watchdog._flag.nbytes,
     }

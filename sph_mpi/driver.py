@@ -41,7 +41,8 @@ from .io.xdmf import SnapshotEntry, write_xdmf
 from .log import get_logger
 from .neighbours import CellGrid, NeighbourList, cell_order
 from .physics.tvf import transport_velocity
-from .scheme import Scratch, StepData, build_scheme
+from .scheme import StepData, build_scheme
+from .scratch import Scratch
 from .watchdog import CAUSE, LastGoodState, Watchdog, diagnosis
 
 log = get_logger("driver")
@@ -126,7 +127,7 @@ class Simulation:
         self.dec = Decomposition(self.comm, self.domain)
         self.state = ParticleState(case["dim"], self.scheme.fields, self.scheme.conserved)
         self.nl = NeighbourList()
-        self.scratch = Scratch()  # the stages' per-row temporaries, one set for all
+        self.scratch = Scratch()  # the search's and the stages' per-row temporaries, one set for all
         self.grid = None  # the last step's cell grid: the next one reuses its arrays
         self.output_dir = Path(output_dir) if output_dir is not None else None
         self.overwrite = overwrite
@@ -345,12 +346,13 @@ class Simulation:
         slabs = numba.get_num_threads()  # one slab of the pair sums per thread
         if sch.variable_h:
             reach = self.h_reach * st["h"]
-            self.nl.build(grid, st["x"], st.n_owned, h=reach, kappa=sch.kernel.kappa, inert=inert, slabs=slabs)
+            self.nl.build(grid, st["x"], st.n_owned, h=reach, kappa=sch.kernel.kappa, inert=inert, slabs=slabs,
+                          scratch=self.scratch)
             for stage in sch.stages:
                 if stage.reports:  # how far each h may grow: the list holds everyone within that
                     stage.reach = np.minimum(reach[: st.n_owned], self._h_cap)
         else:
-            self.nl.build(grid, st["x"], st.n_owned, radius=radius, inert=inert, slabs=slabs)
+            self.nl.build(grid, st["x"], st.n_owned, radius=radius, inert=inert, slabs=slabs, scratch=self.scratch)
         tm["neighbours"] += time.perf_counter() - t2
 
     def _run_stages(self, dt: float) -> None:

@@ -99,10 +99,10 @@ class ParticleState:
         self._arrays, self._cap = new, cap
 
     def reserve(self, rows: int) -> None:
-        # Grow by a quarter with a little slack: ghost counts change every step by a few rows,
-        # and doubling would hold twice the memory of every field.
+        # Grow by a quarter with a little slack (a 32nd): ghost counts change every step by a
+        # few rows, and doubling would hold twice the memory of every field.
         if rows > self._cap:
-            self._allocate(max(rows + rows // 16 + 16, (5 * self._cap) // 4))
+            self._allocate(max(rows + rows // 32 + 16, (5 * self._cap) // 4))
 
     def row_bytes(self) -> int:
         """Bytes one row takes in every field of the state."""

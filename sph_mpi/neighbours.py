@@ -26,6 +26,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .scratch import Scratch
 from .specialise import by_dimension
 
 
@@ -36,9 +37,7 @@ class CellGrid:
     """Rows binned into global cells: ``rows[cell_start[c]:cell_start[c + 1]]`` lie in local cell c.
 
     That order is the canonical one: cells in lexicographic order of their global coordinates,
-    rows inside a cell by global id. ``x_sorted`` holds the positions in that order, so the
-    neighbour search reads them sequentially instead of through the row indirection; ``pos``
-    maps a row to its canonical position.
+    rows inside a cell by global id; ``pos`` maps a row to its canonical position.
 
     ``reuse``, the grid of the previous step, lends its arrays (grown with a margin when too
     short): binning every step then allocates nothing, and the heap holds no freed copies.
@@ -52,14 +51,11 @@ class CellGrid:
         ncells = math.prod(int(c) for c in self.shape)
         old = reuse._buffers if reuse is not None else {}
         self._buffers = {name: _lend(old.get(name), rows, dtype, tail)
-                         for name, rows, dtype, tail in (("cell_of", n, np.int32, ()), ("rows", n, np.int32, ()),
-                                                         ("pos", n, np.int32, ()), ("x", n, np.float64, (self.dim,)),
+                         for name, rows, dtype, tail in (("rows", n, np.int32, ()), ("pos", n, np.int32, ()),
                                                          ("start", ncells + 1, np.int32, ()))}
         b = self._buffers
-        self.cell_of, self.rows, self.pos = b["cell_of"][:n], b["rows"][:n], b["pos"][:n]
-        self.cell_start, self.x_sorted = b["start"][: ncells + 1], b["x"][:n]
-        _bin(x, ids, self.origin, self.cell_size, lo, self.shape, self.cell_of, self.cell_start, self.rows)
-        np.take(x, self.rows, axis=0, out=self.x_sorted)
+        self.rows, self.pos, self.cell_start = b["rows"][:n], b["pos"][:n], b["start"][: ncells + 1]
+        _bin(x, ids, self.origin, self.cell_size, lo, self.shape, self.cell_start, self.rows, self.pos)
         _invert(self.rows, self.pos)
         self.stencil = stencil_offsets(self.shape)
         self.span = 2 * REACH + 1  # cells in each contiguous run along the last axis
@@ -72,15 +68,26 @@ class CellGrid:
 
 
 def _lend(buf, rows, dtype, tail):
-    """``buf`` if it holds ``rows`` rows, else a new array with an eighth more."""
+    """``buf`` if it holds ``rows`` rows, else a new array with a 32nd more (rows drift by a
+    few per step; a rank that grows more than that reallocates once in a while)."""
     if buf is None or buf.shape[0] < rows:
-        return np.empty((rows + rows // 8 + 16,) + tail, dtype)
+        return np.empty((rows + rows // 32 + 16,) + tail, dtype)
     return buf
 
 
 @njit(cache=True, inline="always")
 def _global_cell(x, i, d, origin, inv):
     return np.int64(np.floor((x[i, d] - origin[d]) * inv))
+
+
+@njit(cache=True, inline="always")
+def _local_cell(x, i, dim, origin, inv, lo, shape):
+    """The local (row-major) cell of row i of x. Computed where needed rather than stored: an
+    int per row saved, for a few flops per row."""
+    c = 0
+    for d in range(dim):
+        c = c * shape[d] + (_global_cell(x, i, d, origin, inv) - lo[d] + REACH)
+    return c
 
 
 @njit(cache=True)
@@ -108,21 +115,18 @@ def _cell_range(x, origin, cell_size):
 
 
 @njit(cache=True)
-def _bin(x, ids, origin, cell_size, lo, shape, cell_of, start, rows):
+def _bin(x, ids, origin, cell_size, lo, shape, start, rows, cell_of):
     """Counting sort of all rows into local cells, then each cell sorted by global id.
 
-    Fills cell_of (n,) (int32: a rank holds fewer than 2^31 cells and rows), start (ncells + 1,)
-    and rows (n,). The global cell of a row is computed again rather than stored (an (n, d)
-    array the size of the positions).
+    Fills start (ncells + 1,) (int32: a rank holds fewer than 2^31 cells and rows) and rows (n,);
+    ``cell_of`` (n,) is scratch for each row's cell (the grid lends its ``pos`` array, which is
+    filled only afterwards).
     """
     n, dim = x.shape
     inv = 1.0 / cell_size
     ncells = start.shape[0] - 1
     for i in range(n):
-        c = 0
-        for d in range(dim):
-            c = c * shape[d] + (_global_cell(x, i, d, origin, inv) - lo[d] + REACH)
-        cell_of[i] = c
+        cell_of[i] = _local_cell(x, i, dim, origin, inv, lo, shape)
     start[:] = 0
     for i in range(n):
         start[cell_of[i]] += 1
@@ -152,12 +156,11 @@ def _invert(rows, pos):
 
 
 def bin_rows(x, ids, origin, cell_size):
-    """(cell_of, cell_start, rows, shape) of the rows binned into cells of ``cell_size``."""
+    """(cell_start, rows, shape) of the rows binned into cells of ``cell_size``."""
     lo, shape = _cell_range(x, origin, cell_size)
-    n = x.shape[0]
-    cell_of, start, rows = np.empty(n, np.int32), np.empty(int(np.prod(shape)) + 1, np.int32), np.empty(n, np.int32)
-    _bin(x, ids, origin, cell_size, lo, shape, cell_of, start, rows)
-    return cell_of, start, rows, shape
+    start, rows = np.empty(int(np.prod(shape)) + 1, np.int32), np.empty(x.shape[0], np.int32)
+    _bin(x, ids, origin, cell_size, lo, shape, start, rows, np.empty(x.shape[0], np.int32))
+    return start, rows, shape
 
 
 @njit(cache=True)
@@ -194,7 +197,7 @@ _KEEP = _OWNED | _ACTIVE
 
 
 @njit(inline="always")
-def _half_fixed_body(xs, dim, cell_of, cell_start, rows, stencil, span, flag, radius, start, nbr):
+def _half_fixed_body(xs, dim, cell_start, rows, stencil, span, flag, radius, start, nbr):
     """Fill start[0:n+1] and nbr with the half list; returns the number of pairs, or -1 if nbr is
     too short. Row slot q is the row at canonical position q."""
     r2max = radius * radius
@@ -203,9 +206,11 @@ def _half_fixed_body(xs, dim, cell_of, cell_start, rows, stencil, span, flag, ra
     mid = stencil.shape[0] // 2  # the run holding the row's own cell
     k = 0
     start[0] = 0
+    ci = 0  # the cell of slot q: slots are in cell order, so it only moves forward
     for q in range(n):
         i = rows[q]
-        ci = cell_of[i]
+        while cell_start[ci + 1] <= q:
+            ci += 1
         fi = flag[i]
         xi0 = xs[q, 0]
         xi1 = xs[q, 1] if dim > 1 else 0.0
@@ -237,16 +242,18 @@ def _half_fixed_body(xs, dim, cell_of, cell_start, rows, stencil, span, flag, ra
 
 
 @njit(inline="always")
-def _half_variable_body(xs, dim, h, kappa, cell_of, cell_start, rows, stencil, span, flag, start, nbr):
+def _half_variable_body(xs, dim, h, kappa, cell_start, rows, stencil, span, flag, start, nbr):
     """As _half_fixed_body, with the symmetric radius kappa max(h_i, h_j) of each pair."""
     cap = nbr.shape[0]
     n = rows.shape[0]
     mid = stencil.shape[0] // 2
     k = 0
     start[0] = 0
+    ci = 0
     for q in range(n):
         i = rows[q]
-        ci = cell_of[i]
+        while cell_start[ci + 1] <= q:
+            ci += 1
         fi = flag[i]
         hi = h[i]
         for s in range(mid, stencil.shape[0]):
@@ -272,15 +279,15 @@ def _half_variable_body(xs, dim, h, kappa, cell_of, cell_start, rows, stencil, s
 
 def _fixed_variant(dim):
     @njit(cache=True)
-    def half_fixed_d(xs, cell_of, cell_start, rows, stencil, span, flag, radius, start, nbr):
-        return _half_fixed_body(xs, dim, cell_of, cell_start, rows, stencil, span, flag, radius, start, nbr)
+    def half_fixed_d(xs, cell_start, rows, stencil, span, flag, radius, start, nbr):
+        return _half_fixed_body(xs, dim, cell_start, rows, stencil, span, flag, radius, start, nbr)
     return half_fixed_d
 
 
 def _variable_variant(dim):
     @njit(cache=True)
-    def half_variable_d(xs, h, kappa, cell_of, cell_start, rows, stencil, span, flag, start, nbr):
-        return _half_variable_body(xs, dim, h, kappa, cell_of, cell_start, rows, stencil, span, flag, start, nbr)
+    def half_variable_d(xs, h, kappa, cell_start, rows, stencil, span, flag, start, nbr):
+        return _half_variable_body(xs, dim, h, kappa, cell_start, rows, stencil, span, flag, start, nbr)
     return half_variable_d
 
 
@@ -380,7 +387,7 @@ class NeighbourList:
     """
 
     def __init__(self):
-        self._start = np.zeros(1, np.int64)
+        self._start = np.zeros(1, np.int32)
         self._buf = np.zeros(0, np.int32)
         self._flag = np.zeros(0, np.int8)
         self.start = self._start[:1]
@@ -392,11 +399,14 @@ class NeighbourList:
         self._full = None
 
     def build(self, grid: CellGrid, x, n_owned: int, radius: float | None = None, h=None, kappa=None,
-              inert=None, slabs: int = 1):
+              inert=None, slabs: int = 1, scratch: Scratch | None = None):
+        """The list of the rows of ``grid`` (positions ``x``). The search reads the positions in
+        canonical order, sequentially rather than through the row indirection, from a copy in
+        slot 0 of ``scratch`` (a Scratch of its own if none is given): the copy lives only as
+        long as the search, so it shares its memory with the stages' temporaries."""
         n = grid.rows.shape[0]
-        if self._start.shape[0] < n + 1:
-            self._start = np.empty(n + 1 + n // 8, np.int64)
-        start = self._start[: n + 1]
+        xs = (scratch or Scratch()).rows(0, n, x.shape[1])
+        np.take(x[:n], grid.rows, axis=0, out=xs)
         if self._flag.shape[0] < n:
             self._flag = np.empty(n + n // 8, np.int8)
         flag = self._flag[:n]
@@ -407,11 +417,12 @@ class NeighbourList:
             self._buf = np.empty(int(1.05 * self.pairs) + 4096, np.int32)
         dim = x.shape[1]
         while True:
+            start = self._offsets(n)
             if h is None:
-                k = _half_fixed(grid.x_sorted, dim, grid.cell_of, grid.cell_start, grid.rows, grid.stencil,
+                k = _half_fixed(xs, dim, grid.cell_start, grid.rows, grid.stencil,
                                 grid.span, flag, float(radius), start, self._buf)
             else:
-                k = _half_variable(grid.x_sorted, dim, h, float(kappa), grid.cell_of, grid.cell_start, grid.rows,
+                k = _half_variable(xs, dim, h, float(kappa), grid.cell_start, grid.rows,
                                    grid.stencil, grid.span, flag, start, self._buf)
             if k >= 0:
                 break
@@ -423,6 +434,14 @@ class NeighbourList:
         self.bounds = self._slab_bounds(n, slabs)
         self._full = None
         return self
+
+    def _offsets(self, n: int):
+        """The pair offsets of n rows: int32 while the search buffer's length fits in it (half
+        the bytes of int64; 2^31 pairs would be some 200 million particles on one rank)."""
+        dtype = np.int32 if self._buf.shape[0] < np.iinfo(np.int32).max else np.int64
+        if self._start.shape[0] < n + 1 or self._start.dtype != dtype:
+            self._start = np.empty(n + 1 + n // 32, dtype)
+        return self._start[: n + 1]
 
     def _slab_bounds(self, n: int, slabs: int):
         """As many slabs as asked for (threads), fewer if a rank is too thin for them."""
@@ -478,4 +497,4 @@ def brute_force_neighbours(x, n_query, radius):
 def cell_order(x, ids, n, origin, cell_size):
     """Permutation of rows [0, n) sorting them by (cell, id) for cells of ``cell_size``: rows
     that are neighbours in space end up close in memory."""
-    return bin_rows(x[:n], ids[:n], np.ascontiguousarray(origin, dtype=np.float64), float(cell_size))[2]
+    return bin_rows(x[:n], ids[:n], np.ascontiguousarray(origin, dtype=np.float64), float(cell_size))[1]

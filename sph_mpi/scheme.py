@@ -18,33 +18,12 @@ import numpy as np
 
 from .builders import make_builders
 from .fields import WALL
+from .scratch import Scratch
 from .integrator import kick_scalar, max_speed_and_acceleration, stable_dt
 from .kernels import get_kernel
 from .physics import gas, shifting, tvf, wcsph
 
 EOS_CODES = {"linear": wcsph.EOS_LINEAR, "tait": wcsph.EOS_TAIT}
-
-
-class Scratch:
-    """Per-row float64 buffers that a stage may use during its ``run`` only (p / rho^2, m / rho,
-    partial sums). Stages run one after another, so one set serves them all: a run holds the
-    largest scratch any one stage needs, not the sum. Each slot grows by an eighth when short."""
-
-    def __init__(self):
-        self._slots: dict[int, np.ndarray] = {}
-
-    def rows(self, slot: int, rows: int, width: int = 0) -> np.ndarray:
-        """Slot ``slot`` as a (rows,) array, or (rows, width) when width > 0. Contents are left
-        from whichever stage used the slot last: a stage writes before it reads."""
-        size = rows * max(width, 1)
-        buf = self._slots.get(slot)
-        if buf is None or buf.shape[0] < size:
-            buf = self._slots[slot] = np.empty(size + size // 8)
-        return buf[:size].reshape((rows, width)) if width else buf[:size]
-
-    @property
-    def nbytes(self) -> int:
-        return sum(b.nbytes for b in self._slots.values())
 
 
 EMPTY = np.zeros(0)  # what a kernel gets for a scratch array it will not read

@@ -128,7 +128,7 @@ class Watchdog:
     def scan(self, state) -> int:
         n = state.n_owned
         if self._flag.shape[0] < n:
-            self._flag = np.zeros(2 * n, np.int8)
+            self._flag = np.zeros(n + n // 32 + 16, np.int8)
         return int(scan(state["x"], state["v"], state["a"], state["rho"], state["kind"], n, self.rho_lo,
                         self.rho_hi, self.dom_lo, self.dom_hi, *self.wall_in, *self.wall_out, self._flag))
 
