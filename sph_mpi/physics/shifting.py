@@ -22,7 +22,7 @@ import numpy as np
 from numba import njit, prange
 
 from ..fields import FLUID
-from ..kernels import shape, shape_slope
+from ..kernels import shape, slope_over_q
 from .pairs import later_split
 
 
@@ -37,9 +37,8 @@ def _shift_pair(x, m, rho, kind, i, j, code, dim, fac_w, fac_g, inv_h, R, w_dx):
         r2 += dd * dd
     if r2 == 0.0:
         return 0.0, 0.0, 0.0, 0.0
-    r = np.sqrt(r2)
-    q = r * inv_h
-    gw = fac_g * shape_slope(code, dim, q) / r  # grad_i W_ij = gw r_ij
+    q = np.sqrt(r2) * inv_h
+    gw = fac_g * slope_over_q(code, dim, q)  # grad_i W_ij = gw r_ij
     ratio = fac_w * shape(code, dim, q) / w_dx
     clump = 1.0 + R * ratio * ratio * ratio * ratio
     plain_i = m[j] / rho[j] * gw if kind[i] == FLUID else 0.0
@@ -63,7 +62,7 @@ def shifting_velocity(x, v, m, rho, kind, half, code, dim, sigma, h, n, dx, A, R
     """v_s of fluid rows [0, n); ``acc`` (rows, 7) is scratch for the sums."""
     order, pos, bounds, start, nbr = half
     fac_w = sigma / h**dim
-    fac_g = sigma / h ** (dim + 1)
+    fac_g = sigma / h ** (dim + 2)  # grad W = fac_g (f'(q) / q) r_ij
     inv_h = 1.0 / h
     w_dx = fac_w * shape(code, dim, dx * inv_h)
     for i in prange(order.shape[0]):

@@ -23,7 +23,7 @@ import numpy as np
 from numba import njit, prange
 
 from ..fields import FLUID
-from ..kernels import shape, shape_slope
+from ..kernels import shape, slope_over_q
 from ..specialise import by_dimension
 from .pairs import add_vector, later_split, separation, shape_of_pair
 
@@ -123,7 +123,7 @@ def _a_dot_r(v, vt, rho_k, k, d0, d1, d2, dim):
 
 
 @njit(inline="always")
-def _tvf_pair(x, v, vt, vw, rho, v2, p, pavg, kind, i, j, code, dim, fac, inv_h, nu, p_background,
+def _tvf_pair(x, v, vt, vw, rho, v2, p, pavg, kind, i, j, code, dim, fac_h, inv_h, nu, p_background,
               wall_viscous, subtract_average):
     """One pair's terms: (m a, m a_b) of i, then of j, each (d0, d1, d2); zero for a row that is
     not fluid. Divided by the row's mass at the end."""
@@ -132,8 +132,7 @@ def _tvf_pair(x, v, vt, vw, rho, v2, p, pavg, kind, i, j, code, dim, fac, inv_h,
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     fi = kind[i] == FLUID
     fj = kind[j] == FLUID
-    r = np.sqrt(r2)
-    gw = fac * shape_slope(code, dim, r * inv_h) / r   # grad_i W_ij = gw r_ij; dW/dr / r = gw
+    gw = fac_h * slope_over_q(code, dim, np.sqrt(r2) * inv_h)  # grad_i W_ij = gw r_ij; dW/dr / r = gw
     vv = (v2[i] + v2[j]) * gw
     rhoi = rho[i]
     rhoj = rho[j]
@@ -188,7 +187,7 @@ def _momentum_tvf(x, v, vt, vw, m, rho, v2, p, pavg, kind, half, code, dim, sigm
     that error.
     """
     order, pos, bounds, start, nbr = half
-    fac = sigma / h ** (dim + 1)
+    fac_h = sigma / h ** (dim + 2)
     inv_h = 1.0 / h
     for i in prange(order.shape[0]):
         for d in range(dim):
@@ -201,7 +200,7 @@ def _momentum_tvf(x, v, vt, vw, m, rho, v2, p, pavg, kind, half, code, dim, sigm
             for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
                 j = nbr[k]
                 _, _, _, _, _, _, aj0, aj1, aj2, bj0, bj1, bj2 = _tvf_pair(
-                    x, v, vt, vw, rho, v2, p, pavg, kind, i, j, code, dim, fac, inv_h, nu, p_background,
+                    x, v, vt, vw, rho, v2, p, pavg, kind, i, j, code, dim, fac_h, inv_h, nu, p_background,
                     wall_viscous, subtract_average)
                 add_vector(a, j, dim, aj0, aj1, aj2)
                 add_vector(at, j, dim, bj0, bj1, bj2)
@@ -220,7 +219,7 @@ def _momentum_tvf(x, v, vt, vw, m, rho, v2, p, pavg, kind, half, code, dim, sigm
             for k in range(start[q], start[q + 1]):
                 j = nbr[k]
                 ai0, ai1, ai2, bi0, bi1, bi2, aj0, aj1, aj2, bj0, bj1, bj2 = _tvf_pair(
-                    x, v, vt, vw, rho, v2, p, pavg, kind, i, j, code, dim, fac, inv_h, nu, p_background,
+                    x, v, vt, vw, rho, v2, p, pavg, kind, i, j, code, dim, fac_h, inv_h, nu, p_background,
                     wall_viscous, subtract_average)
                 a0 += ai0
                 a1 += ai1

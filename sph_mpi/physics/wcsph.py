@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit, prange
 
 from ..fields import FLUID, WALL
-from ..kernels import shape, shape_slope, slope_over_q
+from ..kernels import shape, slope_over_q
 from ..specialise import by_dimension
 from .pairs import add_vector, later_split, separation, shape_of_pair
 
