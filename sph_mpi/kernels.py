@@ -125,15 +125,27 @@ def shape(code, dim, q):
 
 
 @njit(cache=True, inline="always")
+def _wendland_slope_over_q(code, dim, q):
+    """f'(q) / q of the Wendland kernels, inside the support (q < 2): a polynomial."""
+    t = 1.0 - 0.5 * q
+    if code == WENDLAND_C2:
+        if dim == 1:
+            return -3.0 * t * t
+        return -5.0 * t * t * t
+    if dim == 1:
+        t4 = t * t * t * t
+        return -3.5 * t4 * (1.0 + 2.0 * q)
+    t5 = t * t * t * t * t
+    return -(14.0 / 3.0) * t5 * (1.0 + 2.5 * q)
+
+
+@njit(cache=True, inline="always")
 def shape_slope(code, dim, q):
     """f'(q) = df/dq (grad W = sigma_d / h^(d+1) f'(q) e_ij). Zero at q = 0 for every kernel."""
-    if code == WENDLAND_C2:
+    if code == WENDLAND_C2 or code == WENDLAND_C4:
         if q >= 2.0:
             return 0.0
-        t = 1.0 - 0.5 * q
-        if dim == 1:
-            return -3.0 * q * t * t
-        return -5.0 * q * t * t * t
+        return q * _wendland_slope_over_q(code, dim, q)
     if code == CUBIC_SPLINE:
         if q >= 2.0:
             return 0.0
@@ -141,15 +153,6 @@ def shape_slope(code, dim, q):
             return -3.0 * q + 2.25 * q * q
         t = 2.0 - q
         return -0.75 * t * t
-    if code == WENDLAND_C4:
-        if q >= 2.0:
-            return 0.0
-        t = 1.0 - 0.5 * q
-        if dim == 1:
-            t4 = t * t * t * t
-            return -7.0 * q * t4 * (1.0 + 2.0 * q) / 2.0
-        t5 = t * t * t * t * t
-        return -(14.0 / 3.0) * q * t5 * (1.0 + 2.5 * q)
     if q >= 3.0:
         return 0.0
     a = 3.0 - q
@@ -171,22 +174,10 @@ def slope_over_q(code, dim, q):
     a polynomial: the division by r that grad W = W'(r) r_ij / r costs per pair is gone (a
     division is as slow as the rest of a kernel evaluation). The splines divide where they must.
     """
-    if code == WENDLAND_C2:
+    if code == WENDLAND_C2 or code == WENDLAND_C4:
         if q >= 2.0:
             return 0.0
-        t = 1.0 - 0.5 * q
-        if dim == 1:
-            return -3.0 * t * t
-        return -5.0 * t * t * t
-    if code == WENDLAND_C4:
-        if q >= 2.0:
-            return 0.0
-        t = 1.0 - 0.5 * q
-        if dim == 1:
-            t4 = t * t * t * t
-            return -3.5 * t4 * (1.0 + 2.0 * q)
-        t5 = t * t * t * t * t
-        return -(14.0 / 3.0) * t5 * (1.0 + 2.5 * q)
+        return _wendland_slope_over_q(code, dim, q)
     if code == CUBIC_SPLINE and q < 1.0:
         return -3.0 + 2.25 * q
     return shape_slope(code, dim, q) / q
