@@ -82,8 +82,7 @@ def _global_cell(x, i, d, origin, inv):
 
 @njit(cache=True, inline="always")
 def _local_cell(x, i, dim, origin, inv, lo, shape):
-    """The local (row-major) cell of row i of x. Computed where needed rather than stored: an
-    int per row saved, for a few flops per row."""
+    """The local (row-major) cell of row i of x: its global cell, offset to the grid's corner."""
     c = 0
     for d in range(dim):
         c = c * shape[d] + (_global_cell(x, i, d, origin, inv) - lo[d] + REACH)
