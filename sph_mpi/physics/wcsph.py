@@ -331,7 +331,7 @@ def _momentum_pair(x, v, vw, m, rho, prho2, irho, kind, i, j, code, dim, fac_h, 
     w1 = 0.0
     w2 = 0.0
     if (fi and fj) or wall_viscous:
-        # scalar selects: choosing between the arrays v and vw per pair costs reference counts
+        # a wall row takes part with its wall velocity vw instead of v
         w0 = (v[i, 0] if fi else vw[i, 0]) - (v[j, 0] if fj else vw[j, 0])
         vr = w0 * d0
         if dim > 1:
@@ -342,7 +342,7 @@ def _momentum_pair(x, v, vw, m, rho, prho2, irho, kind, i, j, code, dim, fac_h, 
             vr += w2 * d2
         e2 = r2 + eta2
         rr = rho[i] + rho[j]
-        inv = 1.0 / (e2 * rr)
+        inv = 1.0 / (e2 * rr) if alpha > 0.0 or nu > 0.0 else 0.0  # no division for an inviscid pair
         if alpha > 0.0:
             # computed for every pair and kept only for approaching ones: a select, not a
             # branch (whether a pair approaches is random in a disordered flow)
