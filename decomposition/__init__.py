@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from .domain import Domain
-from .exchange import HaloCandidates, HaloPlan, migrate
+from .exchange import HaloCandidates, HaloPlan, KeptArrays, migrate
 from .rcb import RCBTree
 
 __all__ = ["Decomposition", "Domain", "HaloPlan", "RCBTree", "migrate"]
@@ -30,6 +30,7 @@ class Decomposition:
         self.domain = domain
         self.tree = RCBTree.single(domain) if comm.size == 1 else None
         self._candidates = None  # the halo plan's (rank, shift) candidates for the current boxes
+        self._buffers = KeptArrays()  # lent to every migration and plan: MPI sends from kept memory
 
     def partition(self, x: np.ndarray, weights: np.ndarray) -> None:
         """Collective: (re)build the boxes so each rank holds an equal share of the weight."""
@@ -44,11 +45,12 @@ class Decomposition:
         Returns the new rows, or None when this rank's rows are unchanged."""
         if self.comm.size == 1:
             return None  # the one box is the whole domain (owners() is 0 everywhere)
-        return migrate(self.comm, self.owners(arrays[position]), arrays)
+        dest, leaving = self.tree.owner_and_leaving(arrays[position], self.comm.rank)
+        return migrate(self.comm, dest, arrays, self._buffers, leaving)
 
     def halo_plan(self, x: np.ndarray, n_owned: int, radius: float) -> HaloPlan:
         """Collective: the ghost plan for the current owned positions."""
         c = self._candidates
         if c is None or c.tree is not self.tree or c.radius != radius:
             c = self._candidates = HaloCandidates(self.tree, self.domain, self.comm.rank, radius)
-        return HaloPlan(self.comm, self.tree, self.domain, x, n_owned, radius, candidates=c)
+        return HaloPlan(self.comm, self.tree, self.domain, x, n_owned, radius, candidates=c, buffers=self._buffers)

@@ -18,31 +18,84 @@ from .rcb import RCBTree
 _TAG_MIGRATE, _TAG_HALO = 11, 12
 
 
+_MPI_TYPES: dict = {}
+
+
 def _mpi_type(a: np.ndarray):
-    return from_numpy_dtype(a.dtype)
+    """The MPI datatype of a's elements (looked up once per dtype: exchanges ask every step)."""
+    t = _MPI_TYPES.get(a.dtype)
+    if t is None:
+        t = _MPI_TYPES[a.dtype] = from_numpy_dtype(a.dtype)
+    return t
 
 
 def _row_width(a: np.ndarray) -> int:
-    return int(np.prod(a.shape[1:], dtype=np.int64))
+    w = 1
+    for s in a.shape[1:]:
+        w *= s
+    return w
 
 
-def migrate(comm, dest: np.ndarray, arrays: dict[str, np.ndarray]) -> dict[str, np.ndarray] | None:
+class KeptArrays:
+    """Arrays kept from message to message, by name: the staging of outgoing rows, one per
+    field, and the halo selection's hit lists.
+
+    Why not a fresh ``a[rows]`` per message: Open MPI's shared-memory transport pays for every
+    send buffer it has not seen before (and for each one freed), several times the copy itself:
+    13.8 kB of positions to the other rank took 49.5 us from a fresh array and 15.9 us packed
+    into a kept one (2 ranks, this machine). A buffer only grows, by an 8th beyond the need, so
+    after the first steps every exchange sends from memory MPI already knows.
+
+    Lifetime: owned by a :class:`~sph_mpi.decomposition.Decomposition` and lent to each plan
+    it builds; one exchange (or migration) at a time uses it.
+    """
+
+    def __init__(self):
+        self._pool: dict[str, np.ndarray] = {}
+
+    def array(self, name: str, rows: int, dtype, tail: tuple = ()) -> np.ndarray:
+        """The kept array for ``name``, its first ``rows`` rows (contents undefined)."""
+        buf = self._pool.get(name)
+        if buf is None or buf.shape[0] < rows or buf.dtype != dtype or buf.shape[1:] != tail:
+            buf = self._pool[name] = np.empty((rows + rows // 8 + 16,) + tail, dtype)
+        return buf[:rows]
+
+    def gather(self, name: str, a: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        """``a[rows]`` written into the kept buffer for ``name`` (a view of its first rows)."""
+        out = self.array(name, len(rows), a.dtype, a.shape[1:])
+        np.take(a, rows, axis=0, out=out, mode="clip")  # rows are in range; "raise" would copy twice
+        return out
+
+
+def migrate(comm, dest: np.ndarray, arrays: dict[str, np.ndarray],
+            buffers: KeptArrays | None = None, leaving: int | None = None) -> dict[str, np.ndarray] | None:
     """Send row i of every array to rank ``dest[i]``; returns this rank's new rows, or None when
     no row leaves or arrives here (the rows stay as they are: nothing is copied).
 
     Rows that stay keep their order and come first, then the received rows by source rank.
-    Collective: every rank calls it with the same field names.
+    ``leaving``, when the caller knows it, is how many rows have ``dest != comm.rank`` (most
+    steps none do, and then nothing is scanned). Collective: every rank calls it with the same
+    field names.
     """
     me, P = comm.rank, comm.size
     n = len(dest)
+    if leaving == 0:
+        if P == 1:
+            return None
+        recv_counts = np.empty(P, np.int64)
+        comm.Alltoall(np.zeros(P, np.int64), recv_counts)
+        if not recv_counts.any():
+            return None
     stay = dest == me
     if P == 1:
         return None if stay.all() else {k: a[:n][stay] for k, a in arrays.items()}
+    buffers = buffers if buffers is not None else KeptArrays()
     leave = np.flatnonzero(~stay)
     order = leave[np.argsort(dest[leave], kind="stable")]
     send_counts = np.bincount(dest[leave], minlength=P).astype(np.int64)
-    recv_counts = np.empty(P, np.int64)
-    comm.Alltoall(send_counts, recv_counts)
+    if leaving != 0:  # (with none leaving, the counts already went round above)
+        recv_counts = np.empty(P, np.int64)
+        comm.Alltoall(send_counts, recv_counts)
     if not leave.size and not recv_counts.any():
         return None
     send_off = np.concatenate([[0], np.cumsum(send_counts)])
@@ -56,7 +109,7 @@ def migrate(comm, dest: np.ndarray, arrays: dict[str, np.ndarray]) -> dict[str, 
         new = np.empty((n_keep + int(recv_off[-1]),) + a.shape[1:], dtype=a.dtype)
         new[:n_keep] = a[stay]
         out[k] = new
-        packed[k] = np.ascontiguousarray(a[order])
+        packed[k] = buffers.gather(k, a, order)
         t, w = _mpi_type(a), _row_width(a)
         for r in range(P):
             if recv_counts[r]:
@@ -81,30 +134,40 @@ def _inside(x, i, lo, hi, shift, c, dim):
 
 
 @njit(cache=True)
-def _select_ghost_rows(x, lo, hi, shift):
+def _select_ghost_rows(x, lo, hi, shift, hit_row, hit_cand):
     """Rows whose position + shift[c] lies strictly inside (lo[c], hi[c]), for every candidate c.
 
-    Returns (rows, candidate) ordered by candidate, then by row: one pass to count, one to fill.
+    Returns (rows, counts, m): the m hits ordered by candidate, then by row, and each
+    candidate's count. One pass over the rows records the hits in hit_row/hit_cand; a
+    counting sort over the hits orders them. When there are more hits than hit_row holds,
+    only m is meaningful: the caller retries with m rows of room.
     """
     n, dim = x.shape
     nc = lo.shape[0]
-    counts = np.zeros(nc + 1, np.int64)
+    cap = hit_row.shape[0]
+    counts = np.zeros(nc, np.int64)
+    m = 0
     for i in range(n):
         for c in range(nc):
             if _inside(x, i, lo, hi, shift, c, dim):
-                counts[c + 1] += 1
+                if m < cap:
+                    hit_row[m] = i
+                    hit_cand[m] = c
+                m += 1
+                counts[c] += 1
+    rows = np.empty(m if m <= cap else 0, np.int64)
+    if m > cap:
+        return rows, counts, m
+    fill = np.empty(nc, np.int64)
+    acc = 0
     for c in range(nc):
-        counts[c + 1] += counts[c]
-    fill = counts[:-1].copy()
-    rows = np.empty(counts[nc], np.int64)
-    cand = np.empty(counts[nc], np.int64)
-    for i in range(n):
-        for c in range(nc):
-            if _inside(x, i, lo, hi, shift, c, dim):
-                rows[fill[c]] = i
-                cand[fill[c]] = c
-                fill[c] += 1
-    return rows, cand
+        fill[c] = acc
+        acc += counts[c]
+    for k in range(m):
+        c = hit_cand[k]
+        rows[fill[c]] = hit_row[k]
+        fill[c] += 1
+    return rows, counts, m
 
 
 class HaloCandidates:
@@ -124,8 +187,14 @@ class HaloCandidates:
         rk = np.repeat(np.arange(P), len(shifts))
         keep = ~(np.any(mybox[0] + sh >= hi, axis=1) | np.any(mybox[1] + sh <= lo, axis=1))
         keep &= ~((rk == me) & ~sh.any(axis=1))  # never to itself unshifted
+        # this rank's own periodic images first, then the peers in rank order: the order the
+        # ghost rows take, so the plan's self and send rows are two contiguous pieces
+        keep = np.flatnonzero(keep)
+        keep = keep[np.argsort(rk[keep] != me, kind="stable")]
         self.lo, self.hi = np.ascontiguousarray(lo[keep]), np.ascontiguousarray(hi[keep])
         self.shift, self.rank = np.ascontiguousarray(sh[keep]), rk[keep]
+        self.n_self = int(np.count_nonzero(self.rank == me))
+        self.shifted = bool(self.shift.any())  # some candidate is a periodic image
         self.tree, self.radius = tree, radius
 
 
@@ -143,8 +212,9 @@ class HaloPlan:
     """
 
     def __init__(self, comm, tree: RCBTree, domain: Domain, x: np.ndarray, n_owned: int, radius: float,
-                 candidates: "HaloCandidates | None" = None):
+                 candidates: "HaloCandidates | None" = None, buffers: KeptArrays | None = None):
         self.comm = comm
+        self.buffers = buffers if buffers is not None else KeptArrays()
         me, P, dim = comm.rank, comm.size, domain.dim
         self.n_owned = n_owned
         x = x[:n_owned]
@@ -153,25 +223,47 @@ class HaloPlan:
             self._nothing_to_exchange(dim)
             return
         if len(c.rank):
-            rows, cand = _select_ghost_rows(np.ascontiguousarray(x), c.lo, c.hi, c.shift)
-            shift, rank = c.shift[cand], c.rank[cand]
+            rows, counts = self._select(x, c)
         else:
-            rows, shift, rank = np.zeros(0, np.int64), np.zeros((0, dim)), np.zeros(0, np.int64)
-        self_sel = rank == me
-        self.self_rows, self.self_shift = rows[self_sel], np.ascontiguousarray(shift[self_sel])
-        order = np.argsort(rank[~self_sel], kind="stable")
-        self.send_rows = rows[~self_sel][order]
-        self.send_shift = np.ascontiguousarray(shift[~self_sel][order])
-        self.send_counts = np.bincount(rank[~self_sel], minlength=P).astype(np.int64)
+            rows, counts = np.zeros(0, np.int64), np.zeros(0, np.int64)
+        cut = int(counts[:c.n_self].sum())
+        self.self_rows, self.send_rows = rows[:cut], rows[cut:]
+        if c.shifted:
+            shift = np.repeat(c.shift, counts, axis=0)
+            self.self_shift, self.send_shift = shift[:cut], shift[cut:]
+        else:  # no periodic image among the candidates: positions travel as they are
+            self.self_shift, self.send_shift = np.zeros((0, dim)), None
+        self.send_counts = np.zeros(P, np.int64)
+        np.add.at(self.send_counts, c.rank[c.n_self:], counts[c.n_self:])
         self.recv_counts = np.empty(P, np.int64)
         if P > 1:
             comm.Alltoall(self.send_counts, self.recv_counts)
         else:
             self.recv_counts[:] = 0
-        self.send_off = np.concatenate([[0], np.cumsum(self.send_counts)])
-        self.recv_off = np.concatenate([[0], np.cumsum(self.recv_counts)]) + len(self.self_rows)
         self.n_ghost = int(len(self.self_rows) + self.recv_counts.sum())
-        self.peers = [r for r in range(P) if self.send_counts[r] or self.recv_counts[r]]
+        self._messages(n_owned + len(self.self_rows))
+
+    def _select(self, x: np.ndarray, c: HaloCandidates):
+        """(rows, per-candidate counts) of the rows each candidate needs; the hit buffers are
+        kept by the lender and sized for a boundary layer, grown when a plan needs more."""
+        room = len(x) // 16 + 1024
+        while True:
+            hit_row = self.buffers.array("halo hit rows", room, np.int64)
+            hit_cand = self.buffers.array("halo hit candidates", room, np.int32)
+            rows, counts, m = _select_ghost_rows(np.ascontiguousarray(x), c.lo, c.hi, c.shift, hit_row, hit_cand)
+            if m <= len(hit_row):
+                return rows, counts
+            room = m
+
+    def _messages(self, first_ghost: int) -> None:
+        """Each peer's receive range (ghost rows) and send range (of the packed rows), as Python
+        ints: an exchange replays them for every field with no numpy arithmetic of its own."""
+        send_end = np.cumsum(self.send_counts).tolist()
+        recv_end = (first_ghost + np.cumsum(self.recv_counts)).tolist()
+        send, recv = self.send_counts.tolist(), self.recv_counts.tolist()
+        self._recv = [(r, recv_end[r] - recv[r], recv_end[r]) for r in range(len(recv)) if recv[r]]
+        self._send = [(r, send_end[r] - send[r], send_end[r]) for r in range(len(send)) if send[r]]
+        self.peers = sorted({r for r, _, _ in self._recv} | {r for r, _, _ in self._send})
 
     def _nothing_to_exchange(self, dim: int) -> None:
         """The plan the general construction gives without candidates on one rank, made directly
@@ -179,9 +271,8 @@ class HaloPlan:
         self.self_rows = self.send_rows = np.zeros(0, np.int64)
         self.self_shift = self.send_shift = np.zeros((0, dim))
         self.send_counts, self.recv_counts = np.zeros(1, np.int64), np.zeros(1, np.int64)
-        self.send_off, self.recv_off = np.zeros(2, np.int64), np.zeros(2, np.int64)
         self.n_ghost = 0
-        self.peers = []
+        self._recv, self._send, self.peers = [], [], []
 
     @property
     def n_sent(self) -> int:
@@ -193,31 +284,23 @@ class HaloPlan:
         Each array must have room for ``n_owned + n_ghost`` rows; the one named ``shifted``
         (the positions) gets each row's periodic shift added on the way.
         """
-        n0 = self.n_owned
-        reqs, keep = [], []
-        P = self.comm.size
+        n0, ns = self.n_owned, len(self.self_rows)
+        reqs = []
+        comm = self.comm
         for k, a in arrays.items():
-            ns = len(self.self_rows)
             if ns:
                 a[n0:n0 + ns] = a[self.self_rows]
                 if k == shifted:
                     a[n0:n0 + ns] += self.self_shift
-            if P == 1 or not self.peers:
+            if not self.peers:
                 continue
             t, w = _mpi_type(a), _row_width(a)
-            for r in self.peers:
-                c = int(self.recv_counts[r])
-                if c:
-                    buf = a[n0 + self.recv_off[r]: n0 + self.recv_off[r] + c]
-                    reqs.append(self.comm.Irecv([buf, c * w, t], source=r, tag=_TAG_HALO))
-            packed = a[self.send_rows]
-            if k == shifted:
+            for r, lo, hi in self._recv:
+                reqs.append(comm.Irecv([a[lo:hi], (hi - lo) * w, t], source=r, tag=_TAG_HALO))
+            packed = self.buffers.gather(k, a, self.send_rows)
+            if k == shifted and self.send_shift is not None:
                 packed += self.send_shift
-            keep.append(packed)
-            for r in self.peers:
-                c = int(self.send_counts[r])
-                if c:
-                    buf = packed[self.send_off[r]:self.send_off[r + 1]]
-                    reqs.append(self.comm.Isend([buf, c * w, t], dest=r, tag=_TAG_HALO))
+            for r, lo, hi in self._send:
+                reqs.append(comm.Isend([packed[lo:hi], (hi - lo) * w, t], dest=r, tag=_TAG_HALO))
         if reqs:
             MPI.Request.Waitall(reqs)

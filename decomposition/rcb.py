@@ -29,6 +29,29 @@ def _descend(x, axis, cut, left, right, leaf_rank, out):
         out[i] = leaf_rank[node]
 
 
+@njit(cache=True)
+def _descend_unless_inside(x, lo, hi, me, axis, cut, left, right, leaf_rank, out):
+    """As _descend, but a row inside box [lo, hi) of leaf ``me`` is given ``me`` without the walk
+    (every cut on the path to that leaf is a face of its box, or lies beyond one); returns how
+    many rows are not given ``me``."""
+    dim = x.shape[1]
+    others = 0
+    for i in range(x.shape[0]):
+        inside = True
+        for d in range(dim):
+            if not (x[i, d] >= lo[d] and x[i, d] < hi[d]):
+                inside = False
+        if inside:
+            out[i] = me
+            continue
+        node = 0
+        while leaf_rank[node] < 0:
+            node = left[node] if x[i, axis[node]] < cut[node] else right[node]
+        out[i] = leaf_rank[node]
+        others += out[i] != me
+    return others
+
+
 class RCBTree:
     """Leaf boxes (``boxes[r]`` = (lo, hi) of rank r) and a vectorised owner lookup."""
 
@@ -47,6 +70,14 @@ class RCBTree:
         out = np.empty(x.shape[0], np.int32)
         _descend(x, self.axis, self.cut, self.left, self.right, self.leaf_rank, out)
         return out
+
+    def owner_and_leaving(self, x: np.ndarray, me: int) -> tuple[np.ndarray, int]:
+        """(owner(x), how many rows rank ``me`` does not own): the test against me's own box
+        first, the tree walk only for the rows outside it (a few per step)."""
+        out = np.empty(x.shape[0], np.int32)
+        lo, hi = self.boxes[me]
+        n = _descend_unless_inside(x, lo, hi, me, self.axis, self.cut, self.left, self.right, self.leaf_rank, out)
+        return out, int(n)
 
     @classmethod
     def single(cls, domain: Domain) -> "RCBTree":
