@@ -18,6 +18,7 @@ next dt. :meth:`Simulation.restore` continues from one on any number of ranks, b
 from __future__ import annotations
 
 import ctypes
+import gc
 import json
 import math
 import os
@@ -62,6 +63,20 @@ def _return_freed_heap() -> None:
         ctypes.CDLL(None).malloc_trim(0)
     except (OSError, AttributeError):
         pass
+
+
+def _freeze_long_lived() -> bool:
+    """Move every object alive now out of the cyclic garbage collector's sight (gc.freeze).
+
+    A full collection visits every tracked object, and numba's dispatchers and types make
+    about 120k of them: one pause took 16 ms alone and 30 ms inside a 2-rank run (45k
+    particles, about once in 200 steps), where a pause on one rank stalls the others at the
+    next exchange. No collection first (it would cost that same pause): garbage frozen now
+    waits for the unfreeze at the end of the run. The stepping loop itself makes few container
+    objects, and what it drops is still collected.
+    """
+    gc.freeze()
+    return True
 
 
 def _available_memory() -> int | None:
@@ -341,8 +356,8 @@ class Simulation:
         self.halo = plan
         t2 = time.perf_counter()
         tm["halo"] += t2 - t1
-        grid = self.grid = CellGrid(self.domain.lo, radius, st["x"], st["id"], reuse=self.grid)
         inert = None if sch.inert_kind is None else st["kind"] == sch.inert_kind
+        grid = self.grid = CellGrid(self.domain.lo, radius, st["x"], st["id"], reuse=self.grid, inert=inert)
         slabs = numba.get_num_threads()  # one slab of the pair sums per thread
         if sch.variable_h:
             reach = self.h_reach * st["h"]
@@ -495,12 +510,15 @@ class Simulation:
         last_report = t_start
         stop_step = None if max_steps is None else self.step + max_steps
         previous = {sig: signal.signal(sig, self._on_signal) for sig in STOP_SIGNALS}
+        frozen = False
         try:
             while self.t < t_end * (1 - 1e-12) and (stop_step is None or self.step < stop_step):
                 if self.stop_signal:
                     break
                 dt = min(self.dt, t_end - self.t) if self.scheme.dt_fixed is None else self.dt
                 self.advance(dt)
+                if not frozen:  # after the first step: every numba function is loaded by now
+                    frozen = _freeze_long_lived()
                 if self.output_dir is not None:
                     write = False
                     if out["every_steps"] is not None:
@@ -529,6 +547,8 @@ class Simulation:
                 self.write_checkpoint()
             return self.summary(self.step - start_step, stepping, self.status)
         finally:
+            if frozen:
+                gc.unfreeze()  # back to the collector's care: a later run or a test may drop them
             # Only now: the same signal reaches every rank, some after the others have stopped.
             for sig, handler in previous.items():
                 signal.signal(sig, handler)
