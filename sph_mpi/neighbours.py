@@ -3,7 +3,10 @@
 Cells are cubes of side ``cell_size`` = radius / ``REACH`` on a grid aligned to the *global*
 domain origin, so a particle falls in the same global cell on every rank. A rank bins its
 owned and ghost rows into the part of that grid they cover (plus REACH empty layers around
-it, so the stencil never leaves the grid), with a counting sort.
+it, so the stencil never leaves the grid), with a counting sort. Inert rows (walls) more
+than REACH cells (the radius) beyond the cells of all active rows can pair with nobody: they
+are *parked* in one last cell that no stencil reaches, so a tank's walls around empty air add
+neither cells to the grid nor candidates to the search.
 
 Canonical order (DESIGN.md section 4): cells in lexicographic order of their global
 coordinates, the rows inside a cell by global id. It depends on positions and ids only, never
@@ -43,20 +46,24 @@ class CellGrid:
     short): binning every step then allocates nothing, and the heap holds no freed copies.
     """
 
-    def __init__(self, origin, radius, x, ids, reuse: "CellGrid | None" = None):
+    def __init__(self, origin, radius, x, ids, reuse: "CellGrid | None" = None, inert=None):
         n, self.dim = x.shape
         self.cell_size = float(radius) / REACH
         self.origin = np.ascontiguousarray(origin, dtype=np.float64)
-        lo, self.shape = _cell_range(x, self.origin, self.cell_size)
+        # Inert rows more than REACH cells (the radius) beyond every active row's cell are parked.
+        inert = np.zeros(0, np.bool_) if inert is None else inert[:n]
+        lo, self.shape = _cell_range(x, self.origin, self.cell_size, inert, REACH if inert.shape[0] else 0)
         ncells = math.prod(int(c) for c in self.shape)
         old = reuse._buffers if reuse is not None else {}
         self._buffers = {name: _lend(old.get(name), rows, dtype, tail)
                          for name, rows, dtype, tail in (("rows", n, np.int32, ()), ("pos", n, np.int32, ()),
-                                                         ("start", ncells + 1, np.int32, ()))}
+                                                         ("start", ncells + 2, np.int32, ()))}
         b = self._buffers
-        self.rows, self.pos, self.cell_start = b["rows"][:n], b["pos"][:n], b["start"][: ncells + 1]
+        # cell_start[ncells] is the start of the parking cell: the rows binned come before it
+        self.rows, self.pos, self.cell_start = b["rows"][:n], b["pos"][:n], b["start"][: ncells + 2]
         _bin(x, ids, self.origin, self.cell_size, lo, self.shape, self.cell_start, self.rows, self.pos)
         _invert(self.rows, self.pos)
+        self.n_binned = int(self.cell_start[ncells])
         self.stencil = stencil_offsets(self.shape)
         self.span = 2 * REACH + 1  # cells in each contiguous run along the last axis
 
@@ -80,35 +87,34 @@ def _global_cell(x, i, d, origin, inv):
     return np.int64(np.floor((x[i, d] - origin[d]) * inv))
 
 
-@njit(cache=True, inline="always")
-def _local_cell(x, i, dim, origin, inv, lo, shape):
-    """The local (row-major) cell of row i of x: its global cell, offset to the grid's corner."""
-    c = 0
-    for d in range(dim):
-        c = c * shape[d] + (_global_cell(x, i, d, origin, inv) - lo[d] + REACH)
-    return c
-
-
 @njit(cache=True)
-def _cell_range(x, origin, cell_size):
-    """The lowest global cell of the rows and the local grid's shape, with REACH empty layers
-    each side (the stencil never leaves the grid)."""
+def _cell_range(x, origin, cell_size, inert, margin):
+    """The lowest global cell a row may be binned in and the local grid's shape.
+
+    The binnable cells are those of the active (not inert) rows, and ``margin`` cells beyond
+    them; the grid adds REACH empty layers each side (the stencil never leaves the grid). With
+    no row inert, every row is active and nothing is parked.
+    """
     n, dim = x.shape
     inv = 1.0 / cell_size
     lo = np.zeros(dim, np.int64)
-    hi = np.zeros(dim, np.int64)
-    for d in range(dim):
-        lo[d] = _global_cell(x, 0, d, origin, inv) if n > 0 else 0
-        hi[d] = lo[d]
+    hi = np.full(dim, -1, np.int64)  # an empty range when no row is active: every row is parked
+    first = True
     for i in range(n):
+        if inert.shape[0] and inert[i]:
+            continue
         for d in range(dim):
             c = _global_cell(x, i, d, origin, inv)
-            if c < lo[d]:
+            if first or c < lo[d]:
                 lo[d] = c
-            if c > hi[d]:
+            if first or c > hi[d]:
                 hi[d] = c
+        first = False
     shape = np.empty(dim, np.int64)
     for d in range(dim):
+        if not first:
+            lo[d] -= margin
+            hi[d] += margin
         shape[d] = hi[d] - lo[d] + 1 + 2 * REACH
     return lo, shape
 
@@ -117,35 +123,46 @@ def _cell_range(x, origin, cell_size):
 def _bin(x, ids, origin, cell_size, lo, shape, start, rows, cell_of):
     """Counting sort of all rows into local cells, then each cell sorted by global id.
 
-    Fills start (ncells + 1,) (int32: a rank holds fewer than 2^31 cells and rows) and rows (n,);
-    ``cell_of`` (n,) is scratch for each row's cell (the grid lends its ``pos`` array, which is
-    filled only afterwards).
+    A row outside the binnable cells (REACH of them inside each face of the grid) goes to the
+    parking cell, number ncells, after every real cell, in row order. Fills start (ncells + 2,)
+    (int32: a rank holds fewer than 2^31 cells and rows) and rows (n,); ``cell_of`` (n,) is
+    scratch for each row's cell (the grid lends its ``pos`` array, which is filled only
+    afterwards).
     """
     n, dim = x.shape
     inv = 1.0 / cell_size
-    ncells = start.shape[0] - 1
+    parking = start.shape[0] - 2
     for i in range(n):
-        cell_of[i] = _local_cell(x, i, dim, origin, inv, lo, shape)
+        c = 0
+        binned = True
+        for d in range(dim):
+            g = _global_cell(x, i, d, origin, inv) - lo[d] + REACH
+            binned &= (g >= REACH) & (g < shape[d] - REACH)
+            c = c * shape[d] + g
+        cell_of[i] = c if binned else parking
     start[:] = 0
     for i in range(n):
         start[cell_of[i]] += 1
-    for c in range(1, ncells):  # start[c]: the end of cell c ...
+    for c in range(1, parking + 1):  # start[c]: the end of cell c ...
         start[c] += start[c - 1]
-    start[ncells] = n
+    start[parking + 1] = n
     for i in range(n - 1, -1, -1):  # ... and, once its rows are placed from the back, its start
         c = cell_of[i]
         start[c] -= 1
         rows[start[c]] = i
-    # Insertion sort by global id inside each cell (a few to a few tens of rows each).
-    for c in range(ncells):
-        for k in range(start[c] + 1, start[c + 1]):
-            r = rows[k]
-            key = ids[r]
-            m = k - 1
-            while m >= start[c] and ids[rows[m]] > key:
-                rows[m + 1] = rows[m]
-                m -= 1
-            rows[m + 1] = r
+    # Insertion sort by global id inside each cell (a few to a few tens of rows each), walking
+    # the rows rather than the cells: most cells of a rank's box can be empty (the air over a
+    # tank), and a walk over them would cost more than the sort. Parked rows pair with nobody
+    # and stay in row order.
+    for k in range(1, start[parking]):
+        r = rows[k]
+        first = start[cell_of[r]]
+        key = ids[r]
+        m = k - 1
+        while m >= first and ids[rows[m]] > key:
+            rows[m + 1] = rows[m]
+            m -= 1
+        rows[m + 1] = r
 
 
 @njit(cache=True)
@@ -156,10 +173,10 @@ def _invert(rows, pos):
 
 def bin_rows(x, ids, origin, cell_size):
     """(cell_start, rows, shape) of the rows binned into cells of ``cell_size``."""
-    lo, shape = _cell_range(x, origin, cell_size)
-    start, rows = np.empty(int(np.prod(shape)) + 1, np.int32), np.empty(x.shape[0], np.int32)
+    lo, shape = _cell_range(x, origin, cell_size, np.zeros(0, np.bool_), 0)
+    start, rows = np.empty(int(np.prod(shape)) + 2, np.int32), np.empty(x.shape[0], np.int32)
     _bin(x, ids, origin, cell_size, lo, shape, start, rows, np.empty(x.shape[0], np.int32))
-    return start, rows, shape
+    return start[:-1], rows, shape
 
 
 @njit(cache=True)
@@ -206,7 +223,11 @@ def _half_fixed_body(xs, dim, cell_start, rows, stencil, span, flag, radius, sta
     k = 0
     start[0] = 0
     ci = 0  # the cell of slot q: slots are in cell order, so it only moves forward
+    parked = cell_start[cell_start.shape[0] - 2]  # slots from here on hold parked rows
     for q in range(n):
+        if q >= parked:  # inert and out of every active row's reach: no pairs
+            start[q + 1] = k
+            continue
         i = rows[q]
         while cell_start[ci + 1] <= q:
             ci += 1
@@ -249,7 +270,11 @@ def _half_variable_body(xs, dim, h, kappa, cell_start, rows, stencil, span, flag
     k = 0
     start[0] = 0
     ci = 0
+    parked = cell_start[cell_start.shape[0] - 2]  # slots from here on hold parked rows
     for q in range(n):
+        if q >= parked:  # inert and out of every active row's reach: no pairs
+            start[q + 1] = k
+            continue
         i = rows[q]
         while cell_start[ci + 1] <= q:
             ci += 1

@@ -4,7 +4,7 @@ canonical order."""
 import numpy as np
 import pytest
 
-from sph_mpi.neighbours import CellGrid, NeighbourList, brute_force_neighbours, cell_order
+from sph_mpi.neighbours import REACH, CellGrid, NeighbourList, brute_force_neighbours, cell_order
 
 
 @pytest.mark.parametrize("dim", [1, 2, 3])
@@ -85,13 +85,23 @@ def test_cell_order_groups_rows_by_cell_then_id():
 
 def test_half_list_holds_each_needed_pair_once_in_canonical_order():
     """Each pair within reach once, in the row that comes first; none between two ghosts or two
-    inert rows; a row's partners in canonical order; the gather view is its exact transpose."""
+    inert rows; a row's partners in canonical order; the gather view is its exact transpose.
+    Inert rows out of every active row's reach (a band of them beyond x = 1 + radius, owned and
+    ghost) are parked and get no pairs; those just within reach are binned."""
     rng = np.random.default_rng(13)
     n, n_owned, radius = 1200, 800, 0.08
     x = rng.random((n, 2))
     ids = rng.permutation(n).astype(np.int64)
     inert = rng.random(n) < 0.3
-    grid = CellGrid(np.zeros(2), radius, x, ids)
+    far = inert & (rng.random(n) < 0.5)
+    x[far, 0] = 1.0 + radius * rng.random(far.sum()) * 6.0  # some within reach of x < 1, most not
+    grid = CellGrid(np.zeros(2), radius, x, ids, inert=inert)
+    parked = grid.rows[grid.n_binned:]
+    cell = np.floor(x[:, 0] / grid.cell_size)  # parked: more than REACH cells beyond every active row
+    assert set(parked.tolist()) == set(np.flatnonzero(cell > cell[~inert].max() + REACH).tolist())
+    assert 100 < len(parked) < far.sum()
+    gap = np.linalg.norm(x[parked][:, None] - x[~inert][None, :], axis=2)
+    assert gap.min() > radius  # so out of reach of every row that could pair with them
     nl = NeighbourList().build(grid, x, n_owned, radius=radius, inert=inert)
     got = set()
     for q in range(n):
