@@ -25,6 +25,7 @@ import numpy as np
 from numba import njit
 
 from .fields import FLUID
+from .specialise import by_dimension
 
 # Causes by severity: the most severe one found anywhere is reported.
 NON_FINITE, THROUGH_WALL, LEFT_DOMAIN, DENSITY = 4, 3, 2, 1
@@ -32,40 +33,58 @@ CAUSE = {NON_FINITE: "non-finite values", THROUGH_WALL: "a particle passed throu
          LEFT_DOMAIN: "a particle left the domain", DENSITY: "density outside the bounds"}
 
 
-@njit(cache=True)
-def scan(x, v, a, rho, kind, n, rho_lo, rho_hi, dom_lo, dom_hi, wall_in_lo, wall_in_hi, wall_out_lo,
-         wall_out_hi, flag):
-    """flag[i] = the most severe cause row i shows (0: fine); returns the most severe overall."""
-    dim = x.shape[1]
+@njit(inline="always")
+def _scan_body(x, dim, v, a, rho, kind, n, rho_lo, rho_hi, dom_lo, dom_hi, wall_in_lo, wall_in_hi,
+               wall_out_lo, wall_out_hi, flag):
+    """flag[i] = the most severe cause row i shows (0: fine); returns the most severe overall.
+
+    Written for a constant ``dim`` and with the tests of a row combined by & rather than
+    short-circuited: 338 against 614 us for 45k rows here.
+    """
+    nw = wall_in_lo.shape[0]
     worst = 0
     for i in range(n):
-        f = 0
-        ok = np.isfinite(rho[i])
+        # q * 0 is 0 for a finite q and NaN for NaN or +-inf: one sum tests the whole row
+        z = rho[i] * 0.0
         for d in range(dim):
-            ok = ok and np.isfinite(x[i, d]) and np.isfinite(v[i, d]) and np.isfinite(a[i, d])
-        if not ok:
+            z += x[i, d] * 0.0 + v[i, d] * 0.0 + a[i, d] * 0.0
+        f = 0
+        if z != 0.0:
             f = NON_FINITE
         elif kind[i] == FLUID:
-            for w in range(wall_in_lo.shape[0]):
-                inside_outer = True
-                inside_inner = True
+            through = False
+            for w in range(nw):
+                outer = True
+                inner = True
                 for d in range(dim):
-                    if not (x[i, d] > wall_out_lo[w, d] and x[i, d] < wall_out_hi[w, d]):
-                        inside_outer = False
-                    if not (x[i, d] > wall_in_lo[w, d] and x[i, d] < wall_in_hi[w, d]):
-                        inside_inner = False
-                if inside_outer and not inside_inner:
-                    f = THROUGH_WALL
-            if f == 0:
-                for d in range(dim):
-                    if x[i, d] < dom_lo[d] or x[i, d] > dom_hi[d]:
-                        f = LEFT_DOMAIN
-            if f == 0 and (rho[i] < rho_lo or rho[i] > rho_hi):
+                    xd = x[i, d]
+                    outer &= (xd > wall_out_lo[w, d]) & (xd < wall_out_hi[w, d])
+                    inner &= (xd > wall_in_lo[w, d]) & (xd < wall_in_hi[w, d])
+                through |= outer & (not inner)
+            out = False
+            for d in range(dim):
+                out |= (x[i, d] < dom_lo[d]) | (x[i, d] > dom_hi[d])
+            if through:
+                f = THROUGH_WALL
+            elif out:
+                f = LEFT_DOMAIN
+            elif (rho[i] < rho_lo) | (rho[i] > rho_hi):
                 f = DENSITY
         flag[i] = f
-        if f > worst:
-            worst = f
+        worst = max(worst, f)
     return worst
+
+
+def _scan_variant(dim):
+    @njit(cache=True)
+    def scan_d(x, v, a, rho, kind, n, rho_lo, rho_hi, dom_lo, dom_hi, wall_in_lo, wall_in_hi, wall_out_lo,
+               wall_out_hi, flag):
+        return _scan_body(x, dim, v, a, rho, kind, n, rho_lo, rho_hi, dom_lo, dom_hi, wall_in_lo, wall_in_hi,
+                          wall_out_lo, wall_out_hi, flag)
+    return scan_d
+
+
+scan = by_dimension(_scan_body, _scan_variant, 1)
 
 
 class LastGoodState:
@@ -129,7 +148,8 @@ class Watchdog:
         n = state.n_owned
         if self._flag.shape[0] < n:
             self._flag = np.zeros(n + n // 32 + 16, np.int8)
-        return int(scan(state["x"], state["v"], state["a"], state["rho"], state["kind"], n, self.rho_lo,
+        x = state["x"]
+        return int(scan(x, x.shape[1], state["v"], state["a"], state["rho"], state["kind"], n, self.rho_lo,
                         self.rho_hi, self.dom_lo, self.dom_hi, *self.wall_in, *self.wall_out, self._flag))
 
     def offenders(self, state, cause):
