@@ -38,9 +38,8 @@ def _descend_unless_inside(x, lo, hi, me, axis, cut, left, right, leaf_rank, out
     others = 0
     for i in range(x.shape[0]):
         inside = True
-        for d in range(dim):
-            if not (x[i, d] >= lo[d] and x[i, d] < hi[d]):
-                inside = False
+        for d in range(dim):  # branch-free: numba compiles the short-circuit form 2x slower
+            inside &= (x[i, d] >= lo[d]) & (x[i, d] < hi[d])
         if inside:
             out[i] = me
             continue

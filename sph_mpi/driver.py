@@ -250,6 +250,13 @@ class Simulation:
             self.dec.partition(rows["x"], self._weights(rows["kind"]))
         rows = self.dec.migrate(rows, "x") or rows
         self.state.set_owned(rows)
+        self._count_load()
+
+    def _count_load(self) -> None:
+        """This rank's weighted particle count (what _weights sums to), kept from one migration
+        that changes the owned rows to the next (most steps none does)."""
+        walls = int(np.count_nonzero(self.state.owned("kind") == WALL))
+        self._load = float(self.state.n_owned - walls) + self.wall_weight * walls
 
     def initialise(self) -> None:
         """Build the initial particles, partition them, and evaluate the rates at t = 0."""
@@ -344,6 +351,7 @@ class Simulation:
         rows = self.dec.migrate(st.conserved_owned(), "x")
         if rows is not None:
             st.set_owned(rows)
+            self._count_load()
         t1 = time.perf_counter()
         tm["migrate"] += t1 - t0
         radius = self._reach()
@@ -407,10 +415,8 @@ class Simulation:
         limits = sch.dt_limits(st)
         stable = min(limits.values())
         local_dt = stable if sch.dt_fixed is None else sch.dt_fixed
-        walls = int(np.count_nonzero(st.owned("kind") == WALL))
-        load = float(st.n_owned - walls) + self.wall_weight * walls  # what _weights sums to
         cause = self.watchdog.scan(st)
-        buf = np.array([local_dt, stable, -load, -float(self._signal_seen), -float(cause)])
+        buf = np.array([local_dt, stable, -self._load, -float(self._signal_seen), -float(cause)])
         if self.comm.size > 1:
             self.comm.Allreduce(MPI.IN_PLACE, buf, op=MPI.MIN)
         dt, stable, max_load = float(buf[0]), float(buf[1]), -float(buf[2])
