@@ -28,16 +28,23 @@ class Domain:
     def any_periodic(self) -> bool:
         return bool(self.periodic.any())
 
-    def wrap(self, x: np.ndarray) -> None:
-        """Put positions back into [lo, hi) along periodic axes (in place).
+    def wrap(self, x: np.ndarray) -> int:
+        """Put positions back into [lo, hi) along periodic axes (in place); returns how many
+        coordinates were wrapped.
 
         A particle moves far less than L in one step, so one add or subtract of L suffices;
         it is the same float operation on every rank, whichever rank owns the particle.
         """
+        wrapped = 0
         for d in np.flatnonzero(self.periodic):
             col = x[:, d]
-            col[col >= self.hi[d]] -= self.length[d]
-            col[col < self.lo[d]] += self.length[d]
+            past = col >= self.hi[d]
+            col[past] -= self.length[d]
+            wrapped += int(np.count_nonzero(past))
+            past = col < self.lo[d]
+            col[past] += self.length[d]
+            wrapped += int(np.count_nonzero(past))
+        return wrapped
 
     def image_shifts(self) -> np.ndarray:
         """Every non-zero periodic shift vector (k_d in {-1, 0, 1} times L_d on periodic axes)."""

@@ -48,6 +48,7 @@ from .watchdog import CAUSE, LastGoodState, Watchdog, diagnosis
 
 log = get_logger("driver")
 
+HALO_SKIN = 0.1  # halo plans reach this fraction of the radius further, to outlive a few steps
 REORDER_EVERY = 25  # steps between re-sorting owned rows by cell (locality only: results do not depend on it)
 STOP_SIGNALS = (signal.SIGTERM, signal.SIGUSR1, signal.SIGINT)
 BUDGET_CHUNK = 1 << 13  # rows per chunk of the energy and momentum sums
@@ -144,6 +145,9 @@ class Simulation:
         self.nl = NeighbourList()
         self.scratch = Scratch()  # the search's and the stages' per-row temporaries, one set for all
         self.grid = None  # the last step's cell grid: the next one reuses its arrays
+        self.halo = None  # the halo plan, kept from step to step while it holds (_halo_plan)
+        self._plan_radius, self._moved = 0.0, 0.0
+        self.halo_plans = 0  # plans built (a kept one is replayed)
         self.output_dir = Path(output_dir) if output_dir is not None else None
         self.overwrite = overwrite
         self.t = 0.0
@@ -251,6 +255,7 @@ class Simulation:
         rows = self.dec.migrate(rows, "x") or rows
         self.state.set_owned(rows)
         self._count_load()
+        self.halo = None  # new rows: the next exchange plans afresh
 
     def _count_load(self) -> None:
         """This rank's weighted particle count (what _weights sums to), kept from one migration
@@ -343,8 +348,9 @@ class Simulation:
         st, sch, tm = self.state, self.scheme, self.timers
         t0 = time.perf_counter()
         x = st.owned("x")
-        self.domain.wrap(x)
-        if self.comm.size > 1 and self.imbalance > self.rebalance_threshold:
+        wrapped = self.domain.wrap(x)  # a wrapped row jumped by L: the halo plan must be rebuilt
+        rebalanced = self.comm.size > 1 and self.imbalance > self.rebalance_threshold
+        if rebalanced:
             self.dec.partition(x, self._weights(st.owned("kind")))
             self.rebalances += 1
             self._after_rebalance = True
@@ -355,10 +361,11 @@ class Simulation:
         t1 = time.perf_counter()
         tm["migrate"] += t1 - t0
         radius = self._reach()
-        if reorder or self.step % REORDER_EVERY == 0:
+        reordered = reorder or self.step % REORDER_EVERY == 0
+        if reordered:
             order = cell_order(st.owned("x"), st.owned("id"), st.n_owned, self.domain.lo, radius)
             st.permute_owned(order)
-        plan = self.dec.halo_plan(st.owned("x"), st.n_owned, radius)
+        plan = self._halo_plan(radius, fresh=rows is not None or reordered or rebalanced or wrapped > 0)
         st.set_ghost_count(plan.n_ghost)
         plan.exchange(st.capacity_arrays(sch.halo_fields), shifted="x")
         self.halo = plan
@@ -377,6 +384,28 @@ class Simulation:
         else:
             self.nl.build(grid, st["x"], st.n_owned, radius=radius, inert=inert, slabs=slabs, scratch=self.scratch)
         tm["neighbours"] += time.perf_counter() - t2
+
+    def _halo_plan(self, radius: float, fresh: bool):
+        """The last step's halo plan while it still holds, else a new one (collective).
+
+        A plan selects the rows within radius (1 + HALO_SKIN) of each peer's box, so it stays
+        complete until some owned row has moved HALO_SKIN radius (bounded by the sum of every
+        step's max |v| dt), or the rows, their order, the boxes or the radius change: a rank
+        whose rows are the same replays it (the ghosts' values are exchanged every step all
+        the same). Every rank must agree, since a new plan is collective.
+        """
+        st = self.state
+        keep = (self.halo is not None and not fresh and radius == self._plan_radius
+                and self._moved <= HALO_SKIN * radius)
+        if self.comm.size > 1:
+            flag = np.array([int(keep)])
+            self.comm.Allreduce(MPI.IN_PLACE, flag, op=MPI.MIN)
+            keep = bool(flag[0])
+        if keep:
+            return self.halo
+        self._plan_radius, self._moved = radius, 0.0
+        self.halo_plans += 1
+        return self.dec.halo_plan(st.owned("x"), st.n_owned, radius * (1.0 + HALO_SKIN))
 
     def _run_stages(self, dt: float) -> None:
         st, tm = self.state, self.timers
@@ -485,9 +514,9 @@ class Simulation:
             (kick_vector if st[q].ndim == 2 else kick_scalar)(st[q], st[rate], kind, n, 0.5 * dt)
         if sch.transport:
             transport_velocity(st["vt"], st["v"], st["at"], kind, n, 0.5 * dt)
-        drift(st["x"], st["vt"] if sch.transport else st["v"], kind, n, dt)
+        self._moved += drift(st["x"], st["vt"] if sch.transport else st["v"], kind, n, dt)
         if sch.shifting:
-            kick_vector(st["x"], st["vs"], kind, n, dt)  # x += v_s dt
+            self._moved += drift(st["x"], st["vs"], kind, n, dt)  # x += v_s dt
         self._predict(0.5 * dt)
         tm["integrate"] += time.perf_counter() - t0
         self.step += 1
@@ -699,6 +728,7 @@ class Simulation:
             "load_imbalance": self.imbalance,
             "load_imbalance_after_rebalance": self.max_imbalance_after_rebalance,
             "rebalances": self.rebalances,  # repartitions during the run, after the initial one
+            "halo_plans": self.halo_plans,  # built over the whole run, set-up included (kept ones are replayed)
             "ghost_fraction": ghosts / max(n, 1),
             "dt_limited_by": dict(self.dt_limits),
             "stage_seconds": timers,

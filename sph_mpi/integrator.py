@@ -46,12 +46,17 @@ def kick_scalar(q, rate, kind, n, dt):
 
 @njit(cache=True, parallel=True)
 def drift(x, v, kind, n, dt):
-    """x += v dt on fluid rows."""
+    """x += v dt on fluid rows; returns max |v| dt, how far the farthest of them moved."""
     dim = x.shape[1]
+    v2max = 0.0
     for i in prange(n):
         if kind[i] == FLUID:
+            v2 = 0.0
             for d in range(dim):
                 x[i, d] += v[i, d] * dt
+                v2 += v[i, d] * v[i, d]
+            v2max = max(v2max, v2)
+    return np.sqrt(v2max) * dt
 
 
 @njit(cache=True)

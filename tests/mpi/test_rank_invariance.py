@@ -53,3 +53,22 @@ def test_bitwise_identical_on_1_2_3_ranks(tmp_path, name):
         assert s.step == s1.step and s.time == s1.time  # the same dt sequence, bit for bit
         for k in f1:
             assert np.array_equal(f1[k], f[k]), f"{name}: field {k} differs between 1 and {ranks} ranks"
+
+
+def test_kept_halo_plans_change_nothing(tmp_path):
+    """A halo plan reaches HALO_SKIN further than the radius and is replayed while no row can
+    have crossed that margin (tests/unit/test_halo_reuse.py proves the margin and the bound):
+    a splashing drop on 2 and 3 ranks that replays most of its plans ends bitwise as on one."""
+    steps = 200
+    finals = {}
+    for ranks in (1, 2, 3):
+        out = tmp_path / f"r{ranks}"
+        run_cli(ranks, "drop_impact_2d", "--steps", str(steps), "--set", "output.every=null",
+                "--output", out, "-q", timeout=240)
+        summary = json.loads((out / "summary.json").read_text())
+        if ranks > 1:
+            assert summary["halo_plans"] < steps / 2, summary  # most steps replayed a kept plan
+        finals[ranks] = _sorted_final(out)[1]
+    for ranks in (2, 3):
+        for k in finals[1]:
+            assert np.array_equal(finals[1][k], finals[ranks][k]), f"field {k} differs between 1 and {ranks} ranks"

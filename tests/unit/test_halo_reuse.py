@@ -1,0 +1,54 @@
+"""Kept halo plans (driver._halo_plan): a plan reaching radius (1 + HALO_SKIN) stays complete
+while no row has moved HALO_SKIN radius, and the driver's bound on that motion holds."""
+
+import numpy as np
+from mpi4py import MPI
+
+from sph_mpi.case import load_case
+from sph_mpi.decomposition import Decomposition, Domain
+from sph_mpi.driver import HALO_SKIN, Simulation
+
+
+def test_a_plan_with_a_skin_covers_rows_moved_less_than_the_skin():
+    """Periodic images on one rank: every row within the radius of an image after moving up to
+    HALO_SKIN radius was already selected by the plan built before the move."""
+    rng = np.random.default_rng(5)
+    radius, n = 0.1, 4000
+    dom = Domain([0.0, 0.0], [1.0, 1.0], [True, True])
+    dec = Decomposition(MPI.COMM_SELF, dom)
+    x = rng.random((n, 2))
+    plan = dec.halo_plan(x, n, radius * (1.0 + HALO_SKIN))
+    kept = {(int(r), tuple(s)) for r, s in zip(plan.self_rows, plan.self_shift)}
+    step = rng.normal(size=(n, 2))
+    moved = x + step / np.linalg.norm(step, axis=1)[:, None] * HALO_SKIN * radius * rng.random((n, 1))
+    inside = (moved >= 0.0).all(axis=1) & (moved < 1.0).all(axis=1)  # a row that wraps forces a new plan
+    fresh = dec.halo_plan(np.ascontiguousarray(moved[inside]), int(inside.sum()), radius)
+    rows = np.flatnonzero(inside)
+    needed = {(int(rows[r]), tuple(s)) for r, s in zip(fresh.self_rows, fresh.self_shift)}
+    assert len(needed) > 100 and needed <= kept
+    assert len(kept) > len(needed)  # the skin does select more
+
+
+def test_the_motion_bound_covers_every_row_between_plans(monkeypatch):
+    """The sum of each step's max |v| dt (shifting's too) bounds how far any row has moved since
+    the plan in use was built; a kept plan was built within HALO_SKIN radius of motion."""
+    case = load_case("dam_break_2d", ["resolution=12", "output.every=null",
+                                      "physics.shifting.coefficient=2.0"])
+    sim = Simulation(case, MPI.COMM_WORLD, None)
+    sim.initialise()  # its plan sees the initial positions
+    at_plan = dict(zip(sim.state.owned("id").tolist(), sim.state.owned("x").copy()))
+    built = sim.halo_plans
+    kept = 0
+    for _ in range(120):
+        sim.run(max_steps=1)
+        st = sim.state
+        ids, x = st.owned("id"), st.owned("x")
+        if sim.halo_plans != built:  # a new plan this step: positions as it saw them
+            built = sim.halo_plans
+            at_plan = dict(zip(ids.tolist(), x.copy()))
+            continue
+        kept += 1
+        moved = max(np.linalg.norm(x[k] - at_plan[i]) for k, i in enumerate(ids.tolist()))
+        assert moved <= sim._moved * (1 + 1e-12), (sim.step, moved, sim._moved)
+        assert sim._moved <= HALO_SKIN * sim._plan_radius
+    assert kept > 60
