@@ -39,13 +39,19 @@ class Decomposition:
     def owners(self, x: np.ndarray) -> np.ndarray:
         return self.tree.owner(x)
 
-    def migrate(self, arrays: dict[str, np.ndarray], position: str) -> dict[str, np.ndarray] | None:
+    def migrate(self, arrays: dict[str, np.ndarray], position: str,
+                suspects: np.ndarray | None = None) -> dict[str, np.ndarray] | None:
         """Collective: every row goes to the rank whose box holds ``arrays[position]``.
 
+        ``suspects``, when given, are the only rows that can have left this rank's box (see
+        :meth:`HaloPlan.rows_that_can_leave`): only they are looked up.
         Returns the new rows, or None when this rank's rows are unchanged."""
         if self.comm.size == 1:
             return None  # the one box is the whole domain (owners() is 0 everywhere)
-        dest, leaving = self.tree.owner_and_leaving(arrays[position], self.comm.rank)
+        me, x = self.comm.rank, arrays[position]
+        if suspects is not None and not self.tree.any_outside(x, suspects, me):
+            return migrate(self.comm, None, arrays, self._buffers, 0)  # (rows may still arrive)
+        dest, leaving = self.tree.owner_and_leaving(x, me)
         return migrate(self.comm, dest, arrays, self._buffers, leaving)
 
     def halo_plan(self, x: np.ndarray, n_owned: int, radius: float) -> HaloPlan:

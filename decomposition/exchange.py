@@ -67,18 +67,17 @@ class KeptArrays:
         return out
 
 
-def migrate(comm, dest: np.ndarray, arrays: dict[str, np.ndarray],
+def migrate(comm, dest: np.ndarray | None, arrays: dict[str, np.ndarray],
             buffers: KeptArrays | None = None, leaving: int | None = None) -> dict[str, np.ndarray] | None:
     """Send row i of every array to rank ``dest[i]``; returns this rank's new rows, or None when
     no row leaves or arrives here (the rows stay as they are: nothing is copied).
 
     Rows that stay keep their order and come first, then the received rows by source rank.
     ``leaving``, when the caller knows it, is how many rows have ``dest != comm.rank`` (most
-    steps none do, and then nothing is scanned). Collective: every rank calls it with the same
-    field names.
+    steps none do, and then nothing is scanned); with none leaving, ``dest`` may be None.
+    Collective: every rank calls it with the same field names.
     """
     me, P = comm.rank, comm.size
-    n = len(dest)
     if leaving == 0:
         if P == 1:
             return None
@@ -86,6 +85,11 @@ def migrate(comm, dest: np.ndarray, arrays: dict[str, np.ndarray],
         comm.Alltoall(np.zeros(P, np.int64), recv_counts)
         if not recv_counts.any():
             return None
+        if dest is None:  # rows arrive, none leaves
+            dest = np.full(len(next(iter(arrays.values()))), me, np.int32)
+    elif dest is None:
+        raise ValueError("migrate: dest may be None only when no row leaves")
+    n = len(dest)
     stay = dest == me
     if P == 1:
         return None if stay.all() else {k: a[:n][stay] for k, a in arrays.items()}
@@ -214,6 +218,7 @@ class HaloPlan:
     def __init__(self, comm, tree: RCBTree, domain: Domain, x: np.ndarray, n_owned: int, radius: float,
                  candidates: "HaloCandidates | None" = None, buffers: KeptArrays | None = None):
         self.comm = comm
+        self.radius = radius
         self.buffers = buffers if buffers is not None else KeptArrays()
         me, P, dim = comm.rank, comm.size, domain.dim
         self.n_owned = n_owned
@@ -273,6 +278,14 @@ class HaloPlan:
         self.send_counts, self.recv_counts = np.zeros(1, np.int64), np.zeros(1, np.int64)
         self.n_ghost = 0
         self._recv, self._send, self.peers = [], [], []
+
+    def rows_that_can_leave(self, moved: float) -> np.ndarray | None:
+        """The rows that can have left this rank's box once no row has moved farther than
+        ``moved`` since the plan: the rows sent to peers, when ``moved`` is short of the plan's
+        radius (every other row lay at least that far from every peer's box along some axis,
+        and the boxes tile space); None (any row) otherwise. The rows, the boxes and the
+        periodic wraps must be those of the plan."""
+        return self.send_rows if moved < self.radius else None
 
     @property
     def n_sent(self) -> int:

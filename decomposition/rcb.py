@@ -51,6 +51,17 @@ def _descend_unless_inside(x, lo, hi, me, axis, cut, left, right, leaf_rank, out
     return others
 
 
+@njit(cache=True)
+def _any_outside(x, rows, lo, hi):
+    """Whether any of x[rows] lies outside the box [lo, hi)."""
+    dim = x.shape[1]
+    for i in rows:
+        for d in range(dim):
+            if not (x[i, d] >= lo[d] and x[i, d] < hi[d]):
+                return True
+    return False
+
+
 class RCBTree:
     """Leaf boxes (``boxes[r]`` = (lo, hi) of rank r) and a vectorised owner lookup."""
 
@@ -69,6 +80,11 @@ class RCBTree:
         out = np.empty(x.shape[0], np.int32)
         _descend(x, self.axis, self.cut, self.left, self.right, self.leaf_rank, out)
         return out
+
+    def any_outside(self, x: np.ndarray, rows: np.ndarray, me: int) -> bool:
+        """Whether any of the rows x[rows] lies outside rank ``me``'s box."""
+        lo, hi = self.boxes[me]
+        return bool(_any_outside(x, rows, lo, hi))
 
     def owner_and_leaving(self, x: np.ndarray, me: int) -> tuple[np.ndarray, int]:
         """(owner(x), how many rows rank ``me`` does not own): the test against me's own box

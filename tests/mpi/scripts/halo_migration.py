@@ -63,6 +63,22 @@ for i in range(n):
 state["f"][:n] = -state["id"][:n]
 plan.exchange({"f": state["f"]})
 assert np.array_equal(state["f"][n:], -idr[n:]), "replayed exchange did not refresh the ghosts"
+# While no row has moved as far as a plan's radius, only the rows it sends can have left this
+# rank's box: moving every row by up to 0.9 radius (without crossing a periodic face, which
+# the driver treats as a change of rows), the owners found from those suspects are the owners.
+step = rng.normal(size=(n, 2))
+moved = rows["x"] + step / np.linalg.norm(step, axis=1)[:, None] * 0.9 * radius * rng.random((n, 1))
+moved[:, 0] = np.clip(moved[:, 0], 1e-9, 1.0 - 1e-9) if periodic_x else moved[:, 0]
+suspects = plan.rows_that_can_leave(0.9 * radius)
+assert suspects is not None and len(suspects) < n and plan.rows_that_can_leave(radius) is None
+left = dec.owners(moved) != comm.rank
+assert np.all(np.isin(np.flatnonzero(left), suspects)), "a row the plan does not send left the box"
+full = dec.migrate({"x": moved.copy(), "id": rows["id"].copy()}, "x")
+short = dec.migrate({"x": moved.copy(), "id": rows["id"].copy()}, "x", suspects=suspects)
+assert (full is None) == (short is None)
+if full is not None:
+    assert all(np.array_equal(full[k], short[k]) for k in full)
+assert comm.size == 1 or comm.allreduce(int(left.sum())) > 0  # some rows crossed a box face
 ok = comm.allreduce(1)
 if comm.rank == 0:
     print(f"OK ranks={comm.size} imbalance={imbalance:.3f} ghosts_rank0={plan.n_ghost}")
