@@ -370,7 +370,8 @@ class Simulation:
             st.permute_owned(order)
         plan = self._halo_plan(radius, fresh=rows is not None or reordered or rebalanced or wrapped > 0)
         st.set_ghost_count(plan.n_ghost)
-        plan.exchange(st.capacity_arrays(sch.halo_fields), shifted="x")
+        fields = sch.replayed_halo_fields if plan is self.halo else sch.halo_fields
+        plan.exchange(st.capacity_arrays(fields), shifted="x")
         self.halo = plan
         t2 = time.perf_counter()
         tm["halo"] += t2 - t1

@@ -13,6 +13,7 @@ their fields never allocated ("compute only what the scene needs").
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -27,6 +28,8 @@ EOS_CODES = {"linear": wcsph.EOS_LINEAR, "tait": wcsph.EOS_TAIT}
 
 
 EMPTY = np.zeros(0)  # what a kernel gets for a scratch array it will not read
+# a particle's identity, kind and mass: fixed for its life (SPH particles carry constant mass)
+PARTICLE_CONSTANTS = ("id", "kind", "m")
 
 
 @dataclass
@@ -387,6 +390,15 @@ class Scheme:
     halo_fields: list[str] = field(default_factory=list)   # sent at the exchange point
     program: list = field(default_factory=list)            # ("halo", fields) | ("stage", Stage, on_ghosts)
     output_fields: list[str] = field(default_factory=list)
+
+    @cached_property
+    def replayed_halo_fields(self) -> list[str]:
+        """The exchange point's fields for a replayed halo plan: the same particles sit in the
+        same ghost rows as last step, so the particle constants nothing writes are already
+        there (on 2 ranks at 45k particles: 3 of the dam break's 6 fields)."""
+        changing = {f for s in self.stages for f in s.writes}
+        changing |= {q for q, _ in self.kicks + self.closes} | {p for p, _, _ in self.predict}
+        return [f for f in self.halo_fields if f not in PARTICLE_CONSTANTS or f in changing]
 
     def dt_limits(self, st) -> dict[str, float]:
         """This rank's stable time step limits, by name."""
