@@ -205,8 +205,11 @@ class HaloCandidates:
 class HaloPlan:
     """Who gets which of this rank's rows as ghosts, with which periodic shift.
 
-    Built once after each migration from the owned positions, then replayed for any list of
-    fields as often as needed (:meth:`exchange`). Ghost rows land after the owned rows:
+    Built from the owned positions, then replayed for any list of fields as often as needed
+    (:meth:`exchange`), for as long as the same rows stay put well enough: a caller that plans
+    with a radius wider than it needs may keep the plan, over several steps, until some row
+    may have moved that margin (:meth:`rows_that_can_leave` serves its migration meanwhile).
+    Ghost rows land after the owned rows:
     ``[n_owned, n_owned + n_ghost)``: first this rank's own periodic images, then the rows
     received from each peer in rank order.
 

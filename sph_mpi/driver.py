@@ -5,8 +5,9 @@ the decomposition (``sph_mpi.decomposition``) and the snapshot writer (``sph_mpi
 
 One step (DESIGN.md section 3):
 
-    kick(dt/2) -> drift(dt) -> wrap periodic -> [rebalance] -> migrate -> halo plan -> halo
-    -> cell list -> neighbour list -> stages, with the halo refreshes the scheme planned
+    kick(dt/2) -> drift(dt) -> wrap periodic -> [rebalance] -> migrate -> halo plan (the last
+    one, while it holds) -> halo -> cell list -> neighbour list -> stages, with the halo
+    refreshes the scheme planned
     -> kick(dt/2) -> dt for the next step (one Allreduce MIN, which also carries the max load
     and whether any rank has been asked to stop)
 
