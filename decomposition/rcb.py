@@ -19,14 +19,30 @@ _BINS = 256
 _ROUNDS = 3
 
 
+@njit(cache=True, inline="always")
+def _leaf_rank(x, i, axis, cut, left, right, leaf_rank):
+    """The leaf rank of x[i], walking the tree from the root (node 0): x < cut goes left."""
+    node = 0
+    while leaf_rank[node] < 0:
+        node = left[node] if x[i, axis[node]] < cut[node] else right[node]
+    return leaf_rank[node]
+
+
+@njit(cache=True, inline="always")
+def _in_box(x, i, lo, hi):
+    """x[i] lies in the box [lo, hi) (branch-free: numba compiles the short-circuit form 2x
+    slower)."""
+    inside = True
+    for d in range(x.shape[1]):
+        inside &= (x[i, d] >= lo[d]) & (x[i, d] < hi[d])
+    return inside
+
+
 @njit(cache=True)
 def _descend(x, axis, cut, left, right, leaf_rank, out):
-    """out[i] = the leaf rank of x[i], walking the tree from the root (node 0)."""
+    """out[i] = the leaf rank of x[i]."""
     for i in range(x.shape[0]):
-        node = 0
-        while leaf_rank[node] < 0:
-            node = left[node] if x[i, axis[node]] < cut[node] else right[node]
-        out[i] = leaf_rank[node]
+        out[i] = _leaf_rank(x, i, axis, cut, left, right, leaf_rank)
 
 
 @njit(cache=True)
@@ -34,31 +50,22 @@ def _descend_unless_inside(x, lo, hi, me, axis, cut, left, right, leaf_rank, out
     """As _descend, but a row inside box [lo, hi) of leaf ``me`` is given ``me`` without the walk
     (every cut on the path to that leaf is a face of its box, or lies beyond one); returns how
     many rows are not given ``me``."""
-    dim = x.shape[1]
     others = 0
     for i in range(x.shape[0]):
-        inside = True
-        for d in range(dim):  # branch-free: numba compiles the short-circuit form 2x slower
-            inside &= (x[i, d] >= lo[d]) & (x[i, d] < hi[d])
-        if inside:
+        if _in_box(x, i, lo, hi):
             out[i] = me
-            continue
-        node = 0
-        while leaf_rank[node] < 0:
-            node = left[node] if x[i, axis[node]] < cut[node] else right[node]
-        out[i] = leaf_rank[node]
-        others += out[i] != me
+        else:
+            out[i] = _leaf_rank(x, i, axis, cut, left, right, leaf_rank)
+            others += out[i] != me
     return others
 
 
 @njit(cache=True)
 def _any_outside(x, rows, lo, hi):
     """Whether any of x[rows] lies outside the box [lo, hi)."""
-    dim = x.shape[1]
     for i in rows:
-        for d in range(dim):
-            if not (x[i, d] >= lo[d] and x[i, d] < hi[d]):
-                return True
+        if not _in_box(x, i, lo, hi):
+            return True
     return False
 
 
