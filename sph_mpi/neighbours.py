@@ -34,6 +34,11 @@ from .specialise import by_dimension
 
 
 REACH = 2  # cells per interaction radius
+# Row indices (the grid's order, the list's partners) are unsigned: numba guards every array
+# access by a signed index against negative values (Python's wraparound), and an unsigned
+# index skips that guard on each gather of a partner's fields: about a fifth off a pair loop.
+ROW = np.uint32
+_INT32_MAX = int(np.iinfo(np.int32).max)
 
 
 class CellGrid:
@@ -56,7 +61,7 @@ class CellGrid:
         ncells = math.prod(int(c) for c in self.shape)
         old = reuse._buffers if reuse is not None else {}
         self._buffers = {name: _lend(old.get(name), rows, dtype, tail)
-                         for name, rows, dtype, tail in (("rows", n, np.int32, ()), ("pos", n, np.int32, ()),
+                         for name, rows, dtype, tail in (("rows", n, ROW, ()), ("pos", n, ROW, ()),
                                                          ("start", ncells + 2, np.int32, ()))}
         b = self._buffers
         # cell_start[ncells] is the start of the parking cell: the rows binned come before it
@@ -174,8 +179,8 @@ def _invert(rows, pos):
 def bin_rows(x, ids, origin, cell_size):
     """(cell_start, rows, shape) of the rows binned into cells of ``cell_size``."""
     lo, shape = _cell_range(x, origin, cell_size, np.zeros(0, np.bool_), 0)
-    start, rows = np.empty(int(np.prod(shape)) + 2, np.int32), np.empty(x.shape[0], np.int32)
-    _bin(x, ids, origin, cell_size, lo, shape, start, rows, np.empty(x.shape[0], np.int32))
+    start, rows = np.empty(int(np.prod(shape)) + 2, np.int32), np.empty(x.shape[0], ROW)
+    _bin(x, ids, origin, cell_size, lo, shape, start, rows, np.empty(x.shape[0], ROW))
     return start[:-1], rows, shape
 
 
@@ -242,7 +247,7 @@ def _half_fixed_body(xs, dim, cell_start, rows, stencil, span, flag, radius, sta
                 a = q + 1  # the own run: the rows after this one
             if k + (b - a) > cap:
                 return -1  # too small: the caller retries with more room
-            for jj in range(a, b):
+            for jj in range(np.uint64(a), np.uint64(b)):  # unsigned: no wraparound guard (ROW)
                 d0 = xi0 - xs[jj, 0]
                 r2 = d0 * d0
                 if dim > 1:
@@ -287,7 +292,7 @@ def _half_variable_body(xs, dim, h, kappa, cell_start, rows, stencil, span, flag
                 a = q + 1
             if k + (b - a) > cap:
                 return -1
-            for jj in range(a, b):
+            for jj in range(np.uint64(a), np.uint64(b)):
                 j = rows[jj]
                 r2 = 0.0
                 for d in range(dim):
@@ -412,12 +417,12 @@ class NeighbourList:
 
     def __init__(self):
         self._start = np.zeros(1, np.int32)
-        self._buf = np.zeros(0, np.int32)
+        self._buf = np.zeros(0, ROW)
         self._flag = np.zeros(0, np.int8)
         self.start = self._start[:1]
         self.nbr = self._buf[:0]
-        self.order = np.zeros(0, np.int32)
-        self.pos = np.zeros(0, np.int32)
+        self.order = np.zeros(0, ROW)
+        self.pos = np.zeros(0, ROW)
         self.bounds = np.zeros(2, np.int64)
         self.n_owned = 0
         self._full = None
@@ -436,9 +441,9 @@ class NeighbourList:
         flag = self._flag[:n]
         _row_flags(n, n_owned, np.zeros(0, np.bool_) if inert is None else inert[:n], flag)
         if self._buf.shape[0] == 0:
-            self._buf = np.empty(_first_guess(grid, n), np.int32)
+            self._buf = np.empty(_first_guess(grid, n), ROW)
         elif self._buf.shape[0] > 1.3 * self.pairs + 8192:  # shrink to the pairs plus a margin
-            self._buf = np.empty(int(1.05 * self.pairs) + 4096, np.int32)
+            self._buf = np.empty(int(1.05 * self.pairs) + 4096, ROW)
         dim = x.shape[1]
         while True:
             start = self._offsets(n)
@@ -450,7 +455,7 @@ class NeighbourList:
                                    grid.stencil, grid.span, flag, start, self._buf)
             if k >= 0:
                 break
-            self._buf = np.empty(int(1.2 * self._buf.shape[0]) + 4096, np.int32)
+            self._buf = np.empty(int(1.2 * self._buf.shape[0]) + 4096, ROW)
         # (the branch-free search stores every candidate of a stencil range before deciding, so
         # the buffer keeps room for one such range beyond the pairs)
         self.start, self.nbr = start, self._buf[:k]
@@ -462,7 +467,7 @@ class NeighbourList:
     def _offsets(self, n: int):
         """The pair offsets of n rows: int32 while the search buffer's length fits in it (half
         the bytes of int64; 2^31 pairs would be some 200 million particles on one rank)."""
-        dtype = np.int32 if self._buf.shape[0] < np.iinfo(np.int32).max else np.int64
+        dtype = np.int32 if self._buf.shape[0] < _INT32_MAX else np.int64
         if self._start.shape[0] < n + 1 or self._start.dtype != dtype:
             self._start = np.empty(n + 1 + n // 32, dtype)
         return self._start[: n + 1]
@@ -495,7 +500,7 @@ class NeighbourList:
         if self._full is None:
             fstart = np.empty(self.n_owned + 1, np.int64)
             # each owned row: itself plus its partners; a pair with two owned rows counts twice
-            fnbr = np.empty(self.n_owned + 2 * self.pairs, np.int32)
+            fnbr = np.empty(self.n_owned + 2 * self.pairs, ROW)
             _transpose(self.order, self.start, self.nbr, self.n_owned, fstart, fnbr)
             self._full = GatherList(fstart, fnbr[: fstart[-1]])
         return self._full
