@@ -23,6 +23,7 @@ class Domain:
             raise ValueError(f"domain needs hi > lo in every direction (lo={self.lo}, hi={self.hi})")
         self.periodic = np.zeros(self.dim, bool) if periodic is None else np.asarray(periodic, bool).copy()
         self.length = self.hi - self.lo
+        self._periodic_axes = np.flatnonzero(self.periodic).tolist()  # wrap() runs every step
 
     @property
     def any_periodic(self) -> bool:
@@ -36,7 +37,7 @@ class Domain:
         it is the same float operation on every rank, whichever rank owns the particle.
         """
         wrapped = 0
-        for d in np.flatnonzero(self.periodic):
+        for d in self._periodic_axes:
             col = x[:, d]
             past = col >= self.hi[d]
             col[past] -= self.length[d]

@@ -355,10 +355,12 @@ class Simulation:
             self.dec.partition(x, self._weights(st.owned("kind")))
             self.rebalances += 1
             self._after_rebalance = True
-        suspects = None  # while the last plan holds, only the rows it sends can have left
-        if self.halo is not None and not (wrapped or rebalanced or sch.variable_h):
-            suspects = self.halo.rows_that_can_leave(self._moved)
-        rows = self.dec.migrate(st.conserved_owned(), "x", suspects=suspects)
+        rows = None  # on one rank nothing migrates
+        if self.comm.size > 1:
+            suspects = None  # while the last plan holds, only the rows it sends can have left
+            if self.halo is not None and not (wrapped or rebalanced or sch.variable_h):
+                suspects = self.halo.rows_that_can_leave(self._moved)
+            rows = self.dec.migrate(st.conserved_owned(), "x", suspects=suspects)
         if rows is not None:
             st.set_owned(rows)
             self._count_load()

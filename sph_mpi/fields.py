@@ -89,6 +89,7 @@ class ParticleState:
         return (rows, self.dim) if FIELDS[name].vector else (rows,)
 
     def _allocate(self, cap: int) -> None:
+        self._views = {}
         new = {}
         for n in self.names:
             a = np.zeros(self._shape(n, cap), dtype=FIELDS[n].dtype)
@@ -113,8 +114,12 @@ class ParticleState:
         return self.n_owned + self.n_ghost
 
     def __getitem__(self, name: str) -> np.ndarray:
-        """Owned and ghost rows of a field."""
-        return self._arrays[name][: self.n_total]
+        """Owned and ghost rows of a field: a view, kept until the row counts or the arrays
+        change (the stages of a step ask for the same few fields some fifty times)."""
+        v = self._views.get(name)
+        if v is None:
+            v = self._views[name] = self._arrays[name][: self.n_owned + self.n_ghost]
+        return v
 
     def owned(self, name: str) -> np.ndarray:
         return self._arrays[name][: self.n_owned]
@@ -135,10 +140,13 @@ class ParticleState:
         for k, a in rows.items():
             self._arrays[k][:n] = a
         self.n_owned = n
+        self._views = {}
 
     def set_ghost_count(self, n_ghost: int) -> None:
-        self.reserve(self.n_owned + n_ghost)
-        self.n_ghost = n_ghost
+        if n_ghost != self.n_ghost:
+            self.reserve(self.n_owned + n_ghost)
+            self.n_ghost = n_ghost
+            self._views = {}
 
     def permute_owned(self, order: np.ndarray) -> None:
         """Reorder the owned rows of every conserved field (for memory locality)."""
