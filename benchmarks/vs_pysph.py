@@ -6,12 +6,13 @@
 PySPH is run serially as in shared/PEERS.md (``--no-openmp``, OMP_NUM_THREADS=1, its cache in a
 separate HOME) after a warm-up run that compiles its equations; its time is its own "Run took"
 (the solver loop, without set-up or compilation). Ours is run after a warm-up too (numba's cache
-loaded), its time is the run's wall_seconds from summary.json (set-up and stepping, without the
-Python start-up). Output is reduced to the first and last states on both sides.
+loaded): on the dam break its time is the same loop, stepping_seconds from summary.json (with the
+set-up, wall_seconds, beside it); on Taylor-Green and Sod it is wall_seconds (set-up and stepping,
+without the Python start-up). Output is reduced to the first and last states on both sides.
 
     dam_break     PySPH's dam_break_2d (WCSPH, Wendland C2, h = 1.3 dx, dx = 0.03) against our
                   dam_break_2d at resolution 34 (dx = 0.0294: 2312 fluid particles against 2278),
-                  same kernel, c0 and end time; ratio of particle-steps/s
+                  same kernel, c0 and end time; ratio of particle-steps/s, over alternated rounds
     taylor_green  PySPH's taylor_green (EDAC, quintic spline, h = dx, Re 100) at nx 25 and 50 to
                   t = 0.5 against ours at several resolutions: its L1 velocity error and wall time
     sod           PySPH's sod_shocktube (ADKE, 640 + 80 particles) and our sod_1d at the same count,
@@ -70,19 +71,28 @@ def ours(case, sets, out):
     return json.loads((out / "summary.json").read_text())
 
 
-def dam_break(work, tf):
+def dam_break(work, tf, rounds):
+    """``rounds`` runs of each code, alternated (the machine's load drifts: each round's two runs
+    share it). Ours is timed like PySPH's "Run took", the stepping loop without set-up
+    (``stepping_seconds``); ``wall_seconds`` (set-up included) is reported beside it."""
     pysph("dam_break_2d", ["--tf", "0.02"], work / "pysph_db_warm")
-    p = pysph("dam_break_2d", ["--tf", str(tf)], work / "pysph_db")
     sets = ["resolution=34", f"time.end={tf}", "output.every=null", "physics.viscosity.alpha=0.1"]
     ours("dam_break_2d", sets + ["time.end=0.01"], work / "ours_db")  # warm-up
-    s = ours("dam_break_2d", sets, work / "ours_db")
-    pf = p["counts"]["fluid"] * p["steps"] / p["seconds"]
-    pa = sum(p["counts"].values()) * p["steps"] / p["seconds"]
-    of = s["fluid_particles"] * s["steps"] / s["wall_seconds"]
-    oa = s["particles"] * s["steps"] / s["wall_seconds"]
-    return {"pysph": {**p, "fluid_psps": pf, "all_psps": pa}, "ours": {"seconds": s["wall_seconds"], "steps": s["steps"],
-            "fluid": s["fluid_particles"], "particles": s["particles"], "fluid_psps": of, "all_psps": oa},
-            "ratio_fluid_psps": of / pf, "ratio_all_psps": oa / pa, "ratio_wall_time_same_end": p["seconds"] / s["wall_seconds"]}
+    runs = []
+    for _ in range(rounds):
+        p = pysph("dam_break_2d", ["--tf", str(tf)], work / "pysph_db")
+        s = ours("dam_break_2d", sets, work / "ours_db")
+        pf = p["counts"]["fluid"] * p["steps"] / p["seconds"]
+        of = s["fluid_particles"] * s["steps"] / s["stepping_seconds"]
+        runs.append({"pysph": {**p, "fluid_psps": pf, "all_psps": sum(p["counts"].values()) * p["steps"] / p["seconds"]},
+                     "ours": {"seconds": s["stepping_seconds"], "wall_seconds": s["wall_seconds"], "steps": s["steps"],
+                              "fluid": s["fluid_particles"], "particles": s["particles"], "fluid_psps": of,
+                              "all_psps": s["particles"] * s["steps"] / s["stepping_seconds"]},
+                     "ratio_fluid_psps": of / pf,
+                     "ratio_fluid_psps_with_setup": s["fluid_particles"] * s["steps"] / s["wall_seconds"] / pf})
+    ratios = sorted(r["ratio_fluid_psps"] for r in runs)
+    return {"rounds": runs, "median_ratio_fluid_psps": ratios[len(ratios) // 2],
+            "min_ratio_fluid_psps": ratios[0], "max_ratio_fluid_psps": ratios[-1]}
 
 
 def taylor_green(work, nxs_pysph, res_ours):
@@ -141,6 +151,7 @@ def main(argv=None):
     ap.add_argument("--install", action="store_true", help="install PySPH 1.0b2 into .venv-pysph and stop")
     ap.add_argument("--what", default="dam_break,taylor_green,sod")
     ap.add_argument("--tf", type=float, default=0.8, help="dam break end time (PySPH's crashes near 0.9)")
+    ap.add_argument("--rounds", type=int, default=3, help="dam break: alternated runs of each code")
     ap.add_argument("--work", default="/tmp/sph_vs_pysph")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results"))
     a = ap.parse_args(argv)
@@ -155,17 +166,21 @@ def main(argv=None):
     res, md = {}, ["# sph-mpi and PySPH 1.0b2 side by side (one core each, same machine, same run)", ""]
     what = a.what.split(",")
     if "dam_break" in what:
-        d = res["dam_break"] = dam_break(work, a.tf)
+        d = res["dam_break"] = dam_break(work, a.tf, a.rounds)
+        r0 = d["rounds"][0]
         md += ["## Dam break, to t = %g s" % a.tf, "",
-               "| code | fluid particles | all particles | steps | seconds | fluid particle-steps/s | all particle-steps/s |",
-               "|---|---|---|---|---|---|---|",
-               f"| PySPH WCSPH | {d['pysph']['counts']['fluid']} | {sum(d['pysph']['counts'].values())} | "
-               f"{d['pysph']['steps']} | {d['pysph']['seconds']:.2f} | {d['pysph']['fluid_psps']:.3e} | {d['pysph']['all_psps']:.3e} |",
-               f"| sph-mpi | {d['ours']['fluid']} | {d['ours']['particles']} | {d['ours']['steps']} | "
-               f"{d['ours']['seconds']:.2f} | {d['ours']['fluid_psps']:.3e} | {d['ours']['all_psps']:.3e} |", "",
-               f"Ratio of fluid particle-steps/s: {d['ratio_fluid_psps']:.2f}; of all particle-steps/s: "
-               f"{d['ratio_all_psps']:.2f}; of wall time to the same end time: {d['ratio_wall_time_same_end']:.2f} "
-               "(PySPH takes a fixed dt = 0.125 h / c0; ours is adaptive, CFL 0.25).", ""]
+               f"PySPH WCSPH: {r0['pysph']['counts']['fluid']} fluid particles "
+               f"({sum(r0['pysph']['counts'].values())} in all), {r0['pysph']['steps']} steps; sph-mpi: "
+               f"{r0['ours']['fluid']} fluid ({r0['ours']['particles']} in all), {r0['ours']['steps']} steps "
+               "(PySPH takes a fixed dt = 0.125 h / c0; ours is adaptive, CFL 0.25). Seconds are the stepping "
+               "loop on both sides (PySPH's \"Run took\", our stepping_seconds); ours with its set-up beside it.",
+               "", "| round | PySPH s | PySPH fluid p-steps/s | sph-mpi s | with set-up s | sph-mpi fluid p-steps/s "
+               "| ratio | ratio with our set-up |", "|---|---|---|---|---|---|---|---|"]
+        md += [f"| {k + 1} | {r['pysph']['seconds']:.2f} | {r['pysph']['fluid_psps']:.3e} | {r['ours']['seconds']:.2f} | "
+               f"{r['ours']['wall_seconds']:.2f} | {r['ours']['fluid_psps']:.3e} | {r['ratio_fluid_psps']:.2f} | "
+               f"{r['ratio_fluid_psps_with_setup']:.2f} |" for k, r in enumerate(d["rounds"])]
+        md += ["", f"Ratio of fluid particle-steps/s: median {d['median_ratio_fluid_psps']:.2f} "
+               f"(range {d['min_ratio_fluid_psps']:.2f}-{d['max_ratio_fluid_psps']:.2f} over {a.rounds} rounds).", ""]
     if "taylor_green" in what:
         rows = res["taylor_green"] = taylor_green(work, [25, 50], [16, 20, 24, 25, 32])
         md += ["## Taylor-Green, Re 100, t = 0.5 (L1 of |u| as PySPH's post-processing computes it)", "",
