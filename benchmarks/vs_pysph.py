@@ -1,7 +1,7 @@
 """sph-mpi side by side with PySPH 1.0b2 on this machine: throughput and errors, same run.
 
     .venv/bin/python benchmarks/vs_pysph.py --install          # PySPH into .venv-pysph (~3 min, once)
-    .venv/bin/python benchmarks/vs_pysph.py [--what dam_break,taylor_green,sod] [--out benchmarks/results]
+    .venv/bin/python benchmarks/vs_pysph.py [--what dam_break,front,taylor_green,sod] [--out benchmarks/results]
 
 PySPH is run serially as in shared/PEERS.md (``--no-openmp``, OMP_NUM_THREADS=1, its cache in a
 separate HOME) after a warm-up run that compiles its equations; its time is its own "Run took"
@@ -13,6 +13,7 @@ without the Python start-up). Output is reduced to the first and last states on 
     dam_break     PySPH's dam_break_2d (WCSPH, Wendland C2, h = 1.3 dx, dx = 0.03) against our
                   dam_break_2d at resolution 34 (dx = 0.0294: 2312 fluid particles against 2278),
                   same kernel, c0 and end time; ratio of particle-steps/s, over alternated rounds
+    front         the surge front of both dam breaks against Martin & Moyce (1952), one metric
     taylor_green  PySPH's taylor_green (EDAC, quintic spline, h = dx, Re 100) at nx 25 and 50 to
                   t = 0.5 against ours at several resolutions: its L1 velocity error and wall time
     sod           PySPH's sod_shocktube (ADKE, 640 + 80 particles) and our sod_1d at the same count,
@@ -44,11 +45,11 @@ def install():
     subprocess.run([str(PYSPH_VENV / "bin" / "pip"), "install", "-q", "pysph==1.0b2", "matplotlib", "h5py"], check=True)
 
 
-def pysph(example, args, out):
+def pysph(example, args, out, pfreq=10_000_000):
     env = dict(os.environ, HOME=str(PYSPH_HOME), OMP_NUM_THREADS="1")
     PYSPH_HOME.mkdir(exist_ok=True)
     cmd = [str(PYSPH_VENV / "bin" / "python"), "-m", f"pysph.examples.{example}", "--no-openmp", "--pfreq",
-           "10000000", "-d", str(out), *args]
+           str(pfreq), "-d", str(out), *args]
     p = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=str(out.parent))
     took = re.findall(r"Run took: ([0-9.]+) secs", p.stdout + p.stderr)
     if p.returncode != 0 or not took:
@@ -93,6 +94,45 @@ def dam_break(work, tf, rounds):
     ratios = sorted(r["ratio_fluid_psps"] for r in runs)
     return {"rounds": runs, "median_ratio_fluid_psps": ratios[len(ratios) // 2],
             "min_ratio_fluid_psps": ratios[0], "max_ratio_fluid_psps": ratios[-1]}
+
+
+def pysph_front(out, g=9.81):
+    """(T, Z/a) of PySPH's dam break output, measured as ours is (sph_mpi.reference.metrics):
+    the fluid's largest x from the wall face, over the column width, T = t sqrt(2 g / a). The
+    face lies halfway between the innermost wall particles and the first fluid column; a is the
+    column's width from that face, half a spacing beyond its last particles."""
+    import h5py
+
+    files = sorted(glob.glob(str(out / "*.hdf5")), key=lambda f: int(re.findall(r"_(\d+)\.hdf5$", f)[0]))
+    with h5py.File(files[0], "r") as f:
+        xf = f["particles/fluid/arrays/x"][:]
+        xb = f["particles/boundary/arrays/x"][:]
+    dx = float(np.diff(np.unique(np.round(xf, 9))).min())
+    face = 0.5 * (xb[xb < xf.min()].max() + xf.min())
+    a = xf.max() + 0.5 * dx - face
+    T, Z = [], []
+    for fn in files:
+        with h5py.File(fn, "r") as f:
+            T.append(float(f["solver_data"].attrs["t"]) * np.sqrt(2 * g / a))
+            Z.append((float(f["particles/fluid/arrays/x"][:].max()) - face) / a)
+    return np.array(T), np.array(Z), a
+
+
+def dam_break_front(work, tf=0.6):
+    """The surge front against Martin & Moyce (1952), T in 1..2.6, on both codes: PySPH's dam
+    break as run for the throughput and ours at the same resolution and viscosity, both with
+    output every ~0.008 s, scored by one function (sph_mpi.reference.metrics.front_error)."""
+    from sph_mpi.case import load_case
+    from sph_mpi.reference.metrics import front_error, martin_moyce
+
+    out = work / "pysph_db_front"
+    pysph("dam_break_2d", ["--tf", str(tf)], out, pfreq=100)  # dt 7.8e-5 s: a file every 0.0078 s
+    T, Z, a = pysph_front(out)
+    theirs = front_error(T, Z)
+    mine = work / "ours_db_front"
+    ours("dam_break_2d", ["resolution=34", f"time.end={tf}", "output.every=0.0078", "physics.viscosity.alpha=0.1"],
+         mine)
+    return {"pysph": {**theirs, "column_width": a}, "ours": martin_moyce(load_case(str(mine / "case.yaml")), mine)}
 
 
 def taylor_green(work, nxs_pysph, res_ours):
@@ -149,7 +189,7 @@ def sod(work, window=(-0.45, 0.45)):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--install", action="store_true", help="install PySPH 1.0b2 into .venv-pysph and stop")
-    ap.add_argument("--what", default="dam_break,taylor_green,sod")
+    ap.add_argument("--what", default="dam_break,front,taylor_green,sod")
     ap.add_argument("--tf", type=float, default=0.8, help="dam break end time (PySPH's crashes near 0.9)")
     ap.add_argument("--rounds", type=int, default=3, help="dam break: alternated runs of each code")
     ap.add_argument("--work", default="/tmp/sph_vs_pysph")
@@ -181,6 +221,18 @@ def main(argv=None):
                f"{r['ratio_fluid_psps_with_setup']:.2f} |" for k, r in enumerate(d["rounds"])]
         md += ["", f"Ratio of fluid particle-steps/s: median {d['median_ratio_fluid_psps']:.2f} "
                f"(range {d['min_ratio_fluid_psps']:.2f}-{d['max_ratio_fluid_psps']:.2f} over {a.rounds} rounds).", ""]
+    if "front" in what:
+        f = res["dam_break_front"] = dam_break_front(work)
+        md += ["## Dam break surge front against Martin & Moyce (1952), T = 1..2.6", "",
+               "Both runs as in the throughput comparison (PySPH's dx = 0.03, ours resolution 34, artificial "
+               "viscosity alpha 0.1 on both), scored by one function: Z = the fluid's largest x from the wall "
+               "face, over the column width, relative error at the experiment's points.", "",
+               "| code | " + " | ".join(f"T = {t:.3f}" for t in f["ours"]["front_T"]) + " | max |",
+               "|---|" + "---|" * (len(f["ours"]["front_T"]) + 1)]
+        for name, key in (("PySPH WCSPH", "pysph"), ("sph-mpi", "ours")):
+            md.append(f"| {name} | " + " | ".join(f"{100 * e:+.2f} %" for e in f[key]["front_relative"])
+                      + f" | {100 * f[key]['error_front_max']:.2f} % |")
+        md.append("")
     if "taylor_green" in what:
         rows = res["taylor_green"] = taylor_green(work, [25, 50], [16, 20, 24, 25, 32])
         md += ["## Taylor-Green, Re 100, t = 0.5 (L1 of |u| as PySPH's post-processing computes it)", "",

@@ -23,9 +23,12 @@ physics:
   h_factor: 1.3
   density: continuity
   eos: {type: tait, rho0: 1000.0, c0: 62.64, gamma: 7.0}   # c0 = 10 sqrt(2 g 2a)
-  # PySPH's dam_break_2d setting: artificial viscosity alpha 0.25, which also acts between fluid
-  # and walls. That wall friction is numerical (it scales with h): with free-slip walls the front
-  # leads Martin & Moyce by 12-16 % for T in 1..2.6 (their gate opened in finite time).
+  # Artificial viscosity acting between fluid and walls too, as PySPH's WCSPH does; alpha 0.25 is
+  # the value of PySPH's dam_break_3d (its dam_break_2d takes 0.1). That wall friction is numerical
+  # (it scales with h) and holds the front back: for T in 1..2.6 the front leads Martin & Moyce by
+  # 5.6 % at most here, by 11 % with alpha 0.1 at resolution 34 (PySPH's own run: 13 %,
+  # benchmarks/results/vs_pysph.md), by 12-16 % with free-slip walls; the lead grows with
+  # resolution (their gate opened in finite time).
   viscosity: {alpha: 0.25}
   gravity: [0.0, -9.81]
   walls: {slip: no_slip}

@@ -168,6 +168,14 @@ def martin_moyce(case, run_dir, window=(1.0, 2.6)) -> dict:
     a = blk["hi"][0] - blk["lo"][0]
     g = float(np.linalg.norm(case["physics"]["gravity"]))
     T, Z = surge_front(run_dir, a, g, blk["lo"][0])
+    return front_error(T, Z, window)
+
+
+def front_error(T, Z, window=(1.0, 2.6)) -> dict:
+    """Relative error of a front history Z/a(T) (linear between its samples) at the Martin &
+    Moyce (1952) data points with T in ``window``; shared with other codes' runs
+    (benchmarks/vs_pysph.py)."""
+    T, Z = np.asarray(T, float), np.asarray(Z, float)
     data = load_table("martin_moyce_1952_n2.csv")
     use = data[(data[:, 0] >= window[0]) & (data[:, 0] <= min(window[1], T.max()))]
     if not len(use):
