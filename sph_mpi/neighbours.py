@@ -233,10 +233,9 @@ def _half_fixed_body(xs, dim, cell_start, rows, stencil, span, flag, radius, sta
         if q >= parked:  # inert and out of every active row's reach: no pairs
             start[q + 1] = k
             continue
-        i = rows[q]
         while cell_start[ci + 1] <= q:
             ci += 1
-        fi = flag[i]
+        fi = flag[q]
         xi0 = xs[q, 0]
         xi1 = xs[q, 1] if dim > 1 else 0.0
         xi2 = xs[q, 2] if dim > 2 else 0.0
@@ -261,7 +260,7 @@ def _half_fixed_body(xs, dim, cell_start, rows, stencil, span, flag, radius, sta
                 # needs. In a disordered flow the accept/reject pattern is random, and a branch
                 # here mispredicts often.
                 nbr[k] = j
-                k += (r2 < r2max) & ((fi | flag[j]) == _KEEP)
+                k += (r2 < r2max) & ((fi | flag[jj]) == _KEEP)
         start[q + 1] = k
     return k
 
@@ -283,7 +282,7 @@ def _half_variable_body(xs, dim, h, kappa, cell_start, rows, stencil, span, flag
         i = rows[q]
         while cell_start[ci + 1] <= q:
             ci += 1
-        fi = flag[i]
+        fi = flag[q]
         hi = h[i]
         for s in range(mid, stencil.shape[0]):
             c = ci + stencil[s]
@@ -301,7 +300,7 @@ def _half_variable_body(xs, dim, h, kappa, cell_start, rows, stencil, span, flag
                 hij = hi if hi > h[j] else h[j]
                 rad = kappa * hij
                 nbr[k] = j  # branch-free, as in the fixed-radius search
-                k += (r2 < rad * rad) & ((fi | flag[j]) == _KEEP)
+                k += (r2 < rad * rad) & ((fi | flag[jj]) == _KEEP)
         start[q + 1] = k
     return k
 
@@ -324,12 +323,15 @@ _half_fixed = by_dimension(_half_fixed_body, _fixed_variant, 1)
 _half_variable = by_dimension(_half_variable_body, _variable_variant, 1)
 
 @njit(cache=True)
-def _row_flags(n_rows, n_owned, inert, flag):
-    for i in range(n_rows):
+def _slot_flags(rows, n_owned, inert, flag):
+    """The flags of the row in each canonical slot: the search reads them in slot order, like
+    its copy of the positions, not through the row indirection."""
+    for q in range(rows.shape[0]):
+        i = rows[q]
         f = _OWNED if i < n_owned else 0
         if inert.shape[0] == 0 or not inert[i]:
             f |= _ACTIVE
-        flag[i] = f
+        flag[q] = f
 
 
 @njit(cache=True)
@@ -432,14 +434,16 @@ class NeighbourList:
         """The list of the rows of ``grid`` (positions ``x``). The search reads the positions in
         canonical order, sequentially rather than through the row indirection, from a copy in
         slot 0 of ``scratch`` (a Scratch of its own if none is given): the copy lives only as
-        long as the search, so it shares its memory with the stages' temporaries."""
+        long as the search, so it shares its memory with the stages' temporaries. The rows'
+        flags are kept in canonical order too (a gather through the rows cost a tenth of the
+        search, more on a rank whose ghost rows sit apart from its owned ones)."""
         n = grid.rows.shape[0]
         xs = (scratch or Scratch()).rows(0, n, x.shape[1])
         np.take(x[:n], grid.rows, axis=0, out=xs)
         if self._flag.shape[0] < n:
             self._flag = np.empty(n + n // 8, np.int8)
         flag = self._flag[:n]
-        _row_flags(n, n_owned, np.zeros(0, np.bool_) if inert is None else inert[:n], flag)
+        _slot_flags(grid.rows, n_owned, np.zeros(0, np.bool_) if inert is None else inert[:n], flag)
         if self._buf.shape[0] == 0:
             self._buf = np.empty(_first_guess(grid, n), ROW)
         elif self._buf.shape[0] > 1.3 * self.pairs + 8192:  # shrink to the pairs plus a margin
