@@ -78,40 +78,35 @@ def migrate(comm, dest: np.ndarray | None, arrays: dict[str, np.ndarray],
     Collective: every rank calls it with the same field names.
     """
     me, P = comm.rank, comm.size
-    if leaving == 0:
-        if P == 1:
-            return None
-        recv_counts = np.empty(P, np.int64)
-        comm.Alltoall(np.zeros(P, np.int64), recv_counts)
-        if not recv_counts.any():
-            return None
-        if dest is None:  # rows arrive, none leaves
-            dest = np.full(len(next(iter(arrays.values()))), me, np.int32)
-    elif dest is None:
+    if dest is None and leaving != 0:
         raise ValueError("migrate: dest may be None only when no row leaves")
-    n = len(dest)
-    stay = dest == me
+    n = len(dest) if dest is not None else len(next(iter(arrays.values())))
+    if leaving == 0:  # nothing to scan: only the counts go round, in case rows arrive
+        stay = None
+        leave = order = np.zeros(0, np.int64)
+        send_counts = np.zeros(P, np.int64)
+    else:
+        stay = dest == me
+        leave = np.flatnonzero(~stay)
+        order = leave[np.argsort(dest[leave], kind="stable")]
+        send_counts = np.bincount(dest[leave], minlength=P).astype(np.int64)
     if P == 1:
-        return None if stay.all() else {k: a[:n][stay] for k, a in arrays.items()}
+        return None if not leave.size else {k: a[:n][stay] for k, a in arrays.items()}
     buffers = buffers if buffers is not None else KeptArrays()
-    leave = np.flatnonzero(~stay)
-    order = leave[np.argsort(dest[leave], kind="stable")]
-    send_counts = np.bincount(dest[leave], minlength=P).astype(np.int64)
-    if leaving != 0:  # (with none leaving, the counts already went round above)
-        recv_counts = np.empty(P, np.int64)
-        comm.Alltoall(send_counts, recv_counts)
+    recv_counts = np.empty(P, np.int64)
+    comm.Alltoall(send_counts, recv_counts)
     if not leave.size and not recv_counts.any():
         return None
     send_off = np.concatenate([[0], np.cumsum(send_counts)])
     recv_off = np.concatenate([[0], np.cumsum(recv_counts)])
-    n_keep = int(stay.sum())
+    n_keep = n - leave.size
     out = {}
     reqs = []
     packed = {}
     for k, a in arrays.items():
         a = a[:n]
         new = np.empty((n_keep + int(recv_off[-1]),) + a.shape[1:], dtype=a.dtype)
-        new[:n_keep] = a[stay]
+        new[:n_keep] = a if stay is None else a[stay]
         out[k] = new
         packed[k] = buffers.gather(k, a, order)
         t, w = _mpi_type(a), _row_width(a)

@@ -67,7 +67,7 @@ def _return_freed_heap() -> None:
         pass
 
 
-def _freeze_long_lived() -> bool:
+def _freeze_long_lived() -> None:
     """Move every object alive now out of the cyclic garbage collector's sight (gc.freeze).
 
     A full collection visits every tracked object, and numba's dispatchers and types make
@@ -78,7 +78,6 @@ def _freeze_long_lived() -> bool:
     objects, and what it drops is still collected.
     """
     gc.freeze()
-    return True
 
 
 def _available_memory() -> int | None:
@@ -560,7 +559,8 @@ class Simulation:
                 dt = min(self.dt, t_end - self.t) if self.scheme.dt_fixed is None else self.dt
                 self.advance(dt)
                 if not frozen:  # after the first step: every numba function is loaded by now
-                    frozen = _freeze_long_lived()
+                    _freeze_long_lived()
+                    frozen = True
                 if self.output_dir is not None:
                     write = False
                     if out["every_steps"] is not None:
