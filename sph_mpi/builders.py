@@ -32,8 +32,18 @@ class Builder:
 
     def kept(self) -> int:
         """How many points :meth:`points` keeps in all, found without making them (at most
-        :meth:`size`; here the candidates, where a builder keeps them all or cannot count cheaply)."""
+        :meth:`size`; here the candidates, where a builder keeps them all)."""
         return self.size()
+
+    def at_least(self) -> int:
+        """A floor of :meth:`kept`, found by arithmetic alone (no array as long as an axis): the
+        memory admission tries it first, so an absurd resolution is refused at once."""
+        return self.kept()
+
+
+def _product(counts) -> int:
+    """The number of lattice points, in Python integers (an int64 product overflows silently)."""
+    return math.prod(int(c) for c in counts)
 
 
 def _counts(lo, hi, dx):
@@ -63,6 +73,28 @@ def _axis_centres(lo, count, dx):
     return lo + (np.arange(count) + 0.5) * dx
 
 
+def _centres_within(lo, count, dx, a, b) -> int:
+    """How many of the centres lo + (i + 1/2) dx, 0 <= i < count, lie in [a, b], counted
+    without making them: the ends are found by arithmetic, then settled with the same float
+    expression the lattice uses, so the count is exact however many centres there are."""
+    lo, dx, a, b = float(lo), float(dx), float(a), float(b)
+
+    def x(i):
+        return lo + (i + 0.5) * dx
+
+    first = min(max(0, math.ceil((a - lo) / dx - 0.5)), count)
+    while first > 0 and x(first - 1) >= a:
+        first -= 1
+    while first < count and x(first) < a:
+        first += 1
+    last = max(min(count - 1, math.floor((b - lo) / dx - 0.5)), -1)
+    while last + 1 < count and x(last + 1) <= b:
+        last += 1
+    while last >= 0 and x(last) > b:
+        last -= 1
+    return max(0, last - first + 1)
+
+
 def _lattice_points(lo, counts, dx, start, stop):
     idx = np.arange(start, stop, dtype=np.int64)
     x = np.empty((stop - start, len(counts)))
@@ -87,23 +119,34 @@ class FluidBlock(Builder):
         self.physics = physics
 
     def size(self):
-        return int(np.prod(self.counts))
+        return _product(self.counts)
 
     def kept(self):
         """Without a wave every candidate; with one, column by column along axis 0 (the surface
-        varies along it only): the lattice heights below that column's surface (up to rounding
-        for a point exactly on it)."""
+        varies along it only, and the columns are made in chunks): the lattice heights below
+        that column's surface (up to rounding for a point exactly on it)."""
         if not self.wave:
             return self.size()
-        x0 = _axis_centres(self.lo[0], self.counts[0], self.dx)
-        probe = np.zeros((len(x0), len(self.lo)))
-        probe[:, 0] = x0
-        surface = self._surface(probe)
-        if len(self.lo) == 1:  # the height is the one axis: a point is kept below its surface
-            return int(np.count_nonzero(x0 < surface))
-        below = np.ceil((surface - self.lo[-1]) / self.dx - 0.5)
-        per_column = np.clip(below, 0, self.counts[-1]).astype(np.int64)
-        return int(per_column.sum()) * int(np.prod(self.counts[1:-1]))
+        total = 0
+        for a in range(0, int(self.counts[0]), LATTICE_CHUNK):
+            x0 = self.lo[0] + (np.arange(a, min(a + LATTICE_CHUNK, int(self.counts[0]))) + 0.5) * self.dx
+            probe = np.zeros((len(x0), len(self.lo)))
+            probe[:, 0] = x0
+            surface = self._surface(probe)
+            if len(self.lo) == 1:  # the height is the one axis: a point is kept below its surface
+                total += int(np.count_nonzero(x0 < surface))
+                continue
+            below = np.ceil((surface - self.lo[-1]) / self.dx - 0.5)
+            total += int(np.clip(below, 0, self.counts[-1]).astype(np.int64).sum())
+        return total * _product(self.counts[1:-1])
+
+    def at_least(self):
+        """With a wave, the points below its troughs (every column keeps those)."""
+        if not self.wave:
+            return self.size()
+        trough = self.hi[-1] - abs(self.wave["amplitude"])
+        below = _centres_within(self.lo[-1], int(self.counts[-1]), self.dx, self.lo[-1], np.nextafter(trough, -math.inf))
+        return below * _product(self.counts[:-1])
 
     def _surface(self, x):
         """Height of the free surface above each point (last axis)."""
@@ -160,14 +203,13 @@ class Walls(Builder):
         self.moving = spec.get("moving_sides") or sides
 
     def size(self):
-        return int(np.prod(self.counts))
+        return _product(self.counts)
 
     def kept(self):
         """The outer box's lattice less its points inside [lo, hi], counted axis by axis."""
         inside = 1
         for d, c in enumerate(self.counts):
-            x = _axis_centres(self.outer_lo[d], c, self.dx)
-            inside *= int(np.count_nonzero((x >= self.lo[d]) & (x <= self.hi[d])))
+            inside *= _centres_within(self.outer_lo[d], int(c), self.dx, self.lo[d], self.hi[d])
         return self.size() - inside
 
     def points(self, start, stop):
@@ -198,14 +240,17 @@ class TaylorGreen(Builder):
         self.physics = physics
 
     def size(self):
-        return int(np.prod(self.counts))
+        return _product(self.counts)
 
     def points(self, start, stop):
         x = _lattice(self.lo, self.counts, self.dx, start, stop)
         if self.perturbation:
-            # one random draw per candidate index: the same displacement whichever rank builds it
-            rng = np.random.default_rng(self.seed)
-            jitter = rng.uniform(-0.5, 0.5, size=(self.size(), 2))[start:stop]
+            # one random draw per candidate index: the same displacement whichever rank builds it.
+            # A double takes one 64-bit output of PCG64, so the stream is advanced to this slab
+            # rather than drawn for the whole lattice on every rank.
+            bits = np.random.PCG64(self.seed)
+            bits.advance(2 * start)
+            jitter = np.random.Generator(bits).uniform(-0.5, 0.5, size=(stop - start, 2))
             x = x + self.perturbation * self.dx * jitter
         L = self.hi - self.lo
         xi = (x - self.lo) / L
@@ -266,13 +311,13 @@ class ShockTube(Builder):
         self.dim = dim
 
     def size(self):
-        return int(sum(np.prod(c) for _, c, _, _ in self.states))
+        return sum(_product(c) for _, c, _, _ in self.states)
 
     def points(self, start, stop):
         out = []
         offset = 0
         for lo, counts, spacing, st in self.states:
-            n = int(np.prod(counts))
+            n = _product(counts)
             a, b = max(start - offset, 0), min(stop - offset, n)
             if a < b:
                 x = _lattice(lo, counts, spacing, a, b)
@@ -311,7 +356,7 @@ class Sedov(Builder):
         self.mass = self.rho0 * dx**dim
 
     def size(self):
-        return int(np.prod(self.counts))
+        return _product(self.counts)
 
     def points(self, start, stop):
         x = _lattice(self.lo, self.counts, self.dx, start, stop)
@@ -333,7 +378,7 @@ class Noh(Builder):
         self.centre = np.array(spec["centre"] if spec["centre"] is not None else 0.5 * (self.lo + self.hi))
 
     def size(self):
-        return int(np.prod(self.counts))
+        return _product(self.counts)
 
     def points(self, start, stop):
         x = _lattice(self.lo, self.counts, self.dx, start, stop)

@@ -266,6 +266,8 @@ class Simulation:
     def initialise(self) -> None:
         """Build the initial particles, partition them, and evaluate the rates at t = 0."""
         t0 = time.perf_counter()
+        # a floor by arithmetic first: an absurd resolution is refused before any count is made
+        self._check_memory(sum(b.at_least() for b in self.scheme.builders))
         self._check_memory(sum(b.kept() for b in self.scheme.builders))
         if self.output_dir is not None:
             self._claim_output()
