@@ -17,39 +17,14 @@ import argparse
 import os
 import sys
 
+from . import plot, stability, study  # noqa: F401 - each registers its subcommand
+from .commands import SUBCOMMANDS, Parser
 from .errors import EXIT_CASE, EXIT_UNSTABLE, CaseError, UnstableError, install_mpi_excepthook
-
-def _plot(argv):
-    from .plot import plot_main
-
-    return plot_main(argv)
-
-
-def _study(argv):
-    from .study import study_main
-
-    return study_main(argv)
-
-
-def _stability(argv):
-    from .stability import stability_main
-
-    return stability_main(argv)
-
-
-SUBCOMMANDS = {"plot": _plot, "study": _study, "stability": _stability}
-
-
-class _Parser(argparse.ArgumentParser):
-    """argparse with a one-line error and exit status 2."""
-
-    def error(self, message):
-        print(f"sph-mpi: error: {message} (see sph-mpi --help)", file=sys.stderr)
-        sys.exit(EXIT_CASE)
+from .runs import describe
 
 
 def run_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="sph-mpi", description="Run an SPH case (under mpirun for several ranks).")
+    p = Parser(prog="sph-mpi", description="Run an SPH case (under mpirun for several ranks).")
     p.add_argument("case", nargs="?", help="case file (YAML) or name of a bundled case")
     p.add_argument("--output", "-o", metavar="DIR", help="output folder (default runs/CASE_NAME)")
     p.add_argument("--steps", type=int, metavar="N", help="run N steps from where the run starts, then stop")
@@ -77,34 +52,6 @@ def _comm():
 def _say(comm, *lines, file=None):
     if comm.rank == 0:
         print(*lines, sep="\n", file=file or sys.stdout, flush=True)
-
-
-def describe(case: dict, scheme) -> list[str]:
-    """What ``--check`` prints: the resolved setup, the stages in order and the fields."""
-    from .driver import MEMORY_ROWS_AT_LEAST
-    from .fields import FIELDS, WALL, row_bytes
-
-    counts = {"fluid": 0, "wall": 0}
-    for b in scheme.builders:  # counted, not built: --check answers at any resolution
-        counts["wall" if b.kind == WALL else "fluid"] += b.kept()
-    n = counts["fluid"] + counts["wall"]
-    row = row_bytes(case["dim"], scheme.fields)
-    lines = [f"case {case['name']}: {case['dim']}D, resolution {case['resolution']} "
-             f"(dx = {scheme.dx:.4g} m), h = {scheme.h:.4g} m, kernel {scheme.kernel.name}, "
-             f"support {scheme.radius:.4g} m",
-             f"particles: {counts['fluid']} fluid, {counts['wall']} wall",
-             f"memory: {row} bytes per particle in the state; a run holds 2.9-3.4x that (benchmarks/memory.py), "
-             f"never under {MEMORY_ROWS_AT_LEAST:g}x: {MEMORY_ROWS_AT_LEAST * row * n / 1024.0**3:.3g} GiB "
-             "over all ranks",
-             "stages, in order:"]
-    lines += [f"  {i + 1:2d}. {s}" for i, s in enumerate(scheme.describe())]
-    lines.append("fields (conserved = migrated and checkpointed):")
-    for f in scheme.fields:
-        role = "conserved" if f in scheme.conserved else "derived"
-        lines.append(f"  {f:6s} {FIELDS[f].dataset:22s} {FIELDS[f].unit:10s} {role}")
-    t = case["time"]
-    lines.append(f"time: to t = {t['end']:g} s, " + (f"fixed dt {t['dt']:g} s" if t["dt"] else f"adaptive dt, CFL {t['cfl']:g}"))
-    return lines
 
 
 def run_main(argv) -> int:

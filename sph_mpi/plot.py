@@ -15,6 +15,7 @@ import sys
 
 import numpy as np
 
+from .commands import Parser, subcommand
 from .errors import EXIT_CASE
 
 
@@ -80,10 +81,9 @@ def plot_snapshot(path: str, field: str = "pressure", out: str | None = None, sl
     return out
 
 
+@subcommand("plot")
 def plot_main(argv) -> int:
-    from .cli import _Parser
-
-    p = _Parser(prog="sph-mpi plot", description="Draw a snapshot's particles coloured by a field.")
+    p = Parser(prog="sph-mpi plot", description="Draw a snapshot's particles coloured by a field.")
     p.add_argument("output_dir", help="a run's output folder")
     p.add_argument("--field", default="pressure", help="dataset to colour by (default pressure)")
     p.add_argument("--step", type=int, help="the snapshot at this step (default: the last)")

@@ -20,8 +20,9 @@ import os
 
 import numpy as np
 
+from .commands import Parser, subcommand
 from .errors import make_output_folder
-from .study import run_one
+from .runs import run_one
 
 TG_RE1E4 = ["physics.transport_velocity=null", "physics.viscosity.nu=1e-4", "resolution=32", "time.end=1.0",
             "output.every=0.5"]
@@ -148,10 +149,9 @@ def stability(output, only=None, log=print):
     return rows
 
 
+@subcommand("stability")
 def stability_main(argv) -> int:
-    from .cli import _Parser
-
-    p = _Parser(prog="sph-mpi stability", description="Run the stiff and extreme suite.")
+    p = Parser(prog="sph-mpi stability", description="Run the stiff and extreme suite.")
     p.add_argument("--output", "-o", required=True)
     p.add_argument("--only", help="comma-separated entries to run (default: all): "
                    + ", ".join(e[0] for e in SUITE))

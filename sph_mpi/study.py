@@ -23,42 +23,17 @@ import csv
 import itertools
 import json
 import math
-import os
-import subprocess
-import sys
-import time
 
 from .case import load_case
+from .commands import Parser, subcommand
 from .errors import EXIT_CASE, CaseError, make_output_folder
 from .reference import evaluate
+from .runs import run_one
 
 
 def _label(res, ranks, key, value):
     v = "" if key is None else "_" + "".join(c if c.isalnum() or c in ".-" else "-" for c in str(value))
     return f"r{res}_n{ranks}{v}"
-
-
-def run_one(case_name, resolution, ranks, sets, out, timeout, steps=None):
-    env = dict(os.environ)
-    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
-    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-    env.setdefault("OMPI_MCA_rmaps_base_oversubscribe", "1")
-    cmd = [sys.executable, "-m", "sph_mpi", case_name, "--set", f"resolution={resolution}", "--output", str(out), "-q",
-           "--overwrite"]
-    for s in sets:
-        cmd += ["--set", s]
-    if steps is not None:
-        cmd += ["--steps", str(steps)]
-    if ranks > 1:
-        cmd = ["mpirun", "-n", str(ranks)] + cmd
-    t = time.perf_counter()
-    try:
-        p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=timeout)
-        rc, err = p.returncode, p.stderr.strip().splitlines()
-    except subprocess.TimeoutExpired:
-        rc, err = -1, [f"timed out after {timeout} s"]
-    wall = time.perf_counter() - t
-    return rc, wall, (err[-1] if err else "")
 
 
 def orders(rows, metric):
@@ -174,10 +149,9 @@ def _plot(path, case_name, rows, metrics, key, values, ranks_list):
     plt.close(fig)
 
 
+@subcommand("study")
 def study_main(argv) -> int:
-    from .cli import _Parser
-
-    p = _Parser(prog="sph-mpi study", description="Error against run time over resolutions (and more).")
+    p = Parser(prog="sph-mpi study", description="Error against run time over resolutions (and more).")
     p.add_argument("case")
     p.add_argument("--resolution", required=True, help="comma-separated resolutions, e.g. 25,50,100")
     p.add_argument("--ranks", default="1", help="comma-separated rank counts (default 1)")
