@@ -44,9 +44,23 @@ fi
 [ -n "${HDF5_DIR:-}" ] || die "no parallel HDF5 found: set HDF5_DIR to its install prefix"
 export HDF5_DIR
 
+# Numba compiles each kernel on its first use (about a minute per scheme, silent before this
+# step existed): compile the bundled schemes into the cache the runs use, once per version of
+# the sources and cache folder (SPH_MPI_NO_WARMUP=1 skips it, e.g. on a cluster's login node).
+warm_kernels() {
+  [ "${SPH_MPI_NO_WARMUP:-0}" = 1 ] && return 0
+  local key mark="$venv/.sph-mpi-warm"
+  key="$(find sph_mpi decomposition io -name '*.py' | LC_ALL=C sort | xargs cat | sha256sum | cut -c1-16) ${NUMBA_CACHE_DIR:-}"
+  [ -f "$mark" ] && [ "$(cat "$mark")" = "$key" ] && return 0
+  say "compiling the bundled schemes' kernels into numba's cache (${NUMBA_CACHE_DIR:-__pycache__}; a few minutes, once)"
+  "$venv/bin/python" -m sph_mpi.warmup || die "compiling the kernels failed"
+  echo "$key" > "$mark"
+}
+
 # 2. Fast path: everything is already there and was built from the same inputs.
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ] \
    && "$venv/bin/python" -c "import h5py, mpi4py, numba, yaml, sph_mpi; assert h5py.get_config().mpi" 2>/dev/null; then
+  warm_kernels
   say "up to date ($venv)"
   exit 0
 fi
@@ -79,4 +93,5 @@ fi
 $pip install -q --no-build-isolation --no-deps -e . || die "installing sph-mpi failed"
 "$venv/bin/python" -c "import sph_mpi, sph_mpi.io, sph_mpi.decomposition" || die "sph_mpi does not import"
 echo "$want" > "$stamp"
+warm_kernels
 say "ready: $venv/bin/sph-mpi ($("$venv/bin/python" -c 'import mpi4py.MPI as M; print(M.Get_library_version().splitlines()[0].strip(chr(0)))'))"

@@ -60,6 +60,11 @@ def run_main(argv) -> int:
     from .log import setup_logging
 
     setup_logging(comm.rank, comm.size)
+    if comm.rank == 0:
+        from . import compilation
+        from .log import get_logger
+
+        compilation.announce(get_logger("cli").info)
     if args.list:
         from sph_mpi.cases import bundled_cases
 

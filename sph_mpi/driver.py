@@ -33,6 +33,7 @@ import numba
 import numpy as np
 from mpi4py import MPI
 
+from . import compilation
 from .case import check_restart_compatible, dump_case, parse_yaml, validate
 from .decomposition import Decomposition, Domain
 from .errors import CaseError, UnstableError, make_output_folder, unwritable
@@ -741,6 +742,7 @@ class Simulation:
             "ghost_fraction": ghosts / max(n, 1),
             "dt_limited_by": dict(self.dt_limits),
             "stage_seconds": timers,
+            "compile_seconds": compilation.seconds(),  # numba compiling kernels (a first run), within setup
             "snapshots": [os.path.basename(p) for p in self.snapshots],
             "checkpoints": [os.path.basename(p) for p in self.checkpoints],
             "budget_start": b0,
