@@ -17,6 +17,7 @@ import csv
 import glob
 import json
 import os
+import sys
 
 import numpy as np
 
@@ -74,12 +75,29 @@ def _contrast(run_dir):
     return float(u.max() / u.min())
 
 
+# What each entry's "expected" means, as a verdict on (exit status, share of fluid particles
+# closer than dx/2 at the end): clumped is a tenth of them or more, unclumped under 1 % (the
+# tensile instability leaves a third of them there; shifting none).
+EXPECTATIONS = {
+    "completes": lambda rc, close: rc == 0,
+    "caught": lambda rc, close: rc == 3,
+    "completes, particles clump": lambda rc, close: rc == 0 and close is not None and close >= 0.10,
+    "completes, no clumps": lambda rc, close: rc == 0 and close is not None and close < 0.01,
+}
+
+
+def as_expected(expected: str, rc: int, close: float | None) -> bool:
+    """Whether an entry's outcome is the one it states."""
+    return EXPECTATIONS[expected](rc, close)
+
+
 def _spacing(run_dir, case):
+    """(text, share of fluid particles closer than dx/2 to another) at the last snapshot."""
     from .io import read_snapshot
 
     files = sorted(glob.glob(os.path.join(run_dir, "snapshot_*.h5")))
     if not files:
-        return ""
+        return "", None
     s = read_snapshot(files[-1], fields=["position", "kind"])
     x = s.fields["position"][s.fields["kind"] == 0]
     L = np.subtract(case["domain"]["hi"], case["domain"]["lo"])
@@ -93,7 +111,8 @@ def _spacing(run_dir, case):
         r[np.arange(r.shape[0]), np.arange(i0, i0 + r.shape[0])] = np.inf
         nearest[i0:i0 + 512] = r.min(axis=1)
     nn = nearest / dx
-    return f"smallest spacing {nn.min():.2f} dx; {100 * np.mean(nn < 0.5):.1f}% closer than dx/2"
+    close = float(np.mean(nn < 0.5))
+    return f"smallest spacing {nn.min():.2f} dx; {100 * close:.1f}% closer than dx/2", close
 
 
 def stability(output, only=None, log=print):
@@ -102,6 +121,7 @@ def stability(output, only=None, log=print):
     output = make_output_folder(output)
     rows = []
     for name, case_name, sets, why, steps, expected in SUITE:
+        assert expected in EXPECTATIONS, name
         if only and name not in only:
             continue
         out = output / "runs" / name
@@ -118,9 +138,9 @@ def stability(output, only=None, log=print):
             outcome = "caught: " + last.replace("sph-mpi: unstable: ", "")
         else:
             outcome = f"failed (exit {rc}): {last}"
-        notes = ""
-        if name.startswith("tension") or name.startswith("taylor_green"):
-            notes = _spacing(out, load_case(str(out / "case.yaml")))
+        notes, close = "", None
+        if (name.startswith("tension") or name.startswith("taylor_green")) and (out / "case.yaml").exists():
+            notes, close = _spacing(out, load_case(str(out / "case.yaml")))
         if rc == 0 and (out / "case.yaml").exists():
             case = load_case(str(out / "case.yaml"))
             if case.get("reference") and case["reference"]["type"] in ("sedov", "noh", "riemann"):
@@ -134,11 +154,11 @@ def stability(output, only=None, log=print):
             lim = max(s["dt_limited_by"], key=s["dt_limited_by"].get)
             notes = (notes + "; " if notes else "") + f"dt set by the {lim} limit"
         rows.append({"case": name, "stiff because": why, "expected": expected, "steps": s.get("steps", ""),
-                     "outcome": outcome, "energy drift": "" if e is None else f"{e:.3e}",
+                     "outcome": outcome, "as expected": "yes" if as_expected(expected, rc, close) else "NO", "energy drift": "" if e is None else f"{e:.3e}",
                      "momentum drift": "" if p is None else f"{p:.3e}", "wall seconds": f"{wall:.1f}",
                      "notes": notes})
-    cols = ["case", "stiff because", "expected", "steps", "outcome", "energy drift", "momentum drift",
-            "wall seconds", "notes"]
+    cols = ["case", "stiff because", "expected", "steps", "outcome", "as expected", "energy drift",
+            "momentum drift", "wall seconds", "notes"]
     with open(output / "stability.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=cols)
         w.writeheader()
@@ -159,5 +179,7 @@ def stability_main(argv) -> int:
     only = a.only.split(",") if a.only else None
     rows = stability(a.output, only)
     print(f"wrote {a.output}/stability.md and stability.csv")
-    bad = [r for r in rows if r["outcome"].startswith("failed")]
+    bad = [r for r in rows if r["as expected"] != "yes"]
+    for r in bad:
+        print(f"sph-mpi: {r['case']}: expected {r['expected']!r}, got {r['outcome']} ({r['notes']})", file=sys.stderr)
     return 1 if bad else 0
