@@ -72,3 +72,27 @@ def test_kept_halo_plans_change_nothing(tmp_path):
     for ranks in (2, 3):
         for k in finals[1]:
             assert np.array_equal(finals[1][k], finals[ranks][k]), f"field {k} differs between 1 and {ranks} ranks"
+
+
+THREADED = {
+    "dam_break": ["dam_break_2d", "--set", "resolution=16"],                 # walls, continuity, delta-SPH
+    "periodic": ["taylor_green_2d", "--set", "resolution=24"],               # transport velocity, BQL
+    "shifting": ["drop_impact_2d", "--set", "physics.shifting={}"],          # particle shifting, a splash
+    "sod": ["sod_1d", "--set", "resolution=400"],                            # gas, adaptive h
+    "dam_break_3d": ["dam_break_3d", "--set", "resolution=8"],               # 3D
+}
+
+
+@pytest.mark.parametrize("name", list(THREADED))
+def test_two_numba_threads_give_bitwise_the_same_run(tmp_path, name):
+    """Through the driver: a run's neighbour list is cut into one slab per thread, and the pair
+    sums still add every row's terms in canonical order (1 rank x 2 threads, 2 ranks x 2 threads)."""
+    finals = {}
+    for ranks, threads in ((1, 1), (1, 2), (2, 2)):
+        out = tmp_path / f"r{ranks}t{threads}"
+        run_cli(ranks, *THREADED[name], "--steps", "60", "--threads", str(threads), "--set", "output.every=null",
+                "--output", out, "-q", timeout=240)
+        finals[ranks, threads] = _sorted_final(out)[1]
+    for key in ((1, 2), (2, 2)):
+        for k in finals[1, 1]:
+            assert np.array_equal(finals[1, 1][k], finals[key][k]), f"{name}: field {k} differs with {key} (ranks, threads)"
