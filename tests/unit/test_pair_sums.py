@@ -114,6 +114,36 @@ KERNELS = {"momentum": _momentum, "continuity": _continuity, "density_summation"
            "shifting": _shifting, "gas_forces": _gas}
 
 
+# the pair kernels each entry of KERNELS runs (momentum_tvf's also computes the neighbour mean)
+COVERS = {"momentum": {"momentum"}, "continuity": {"continuity"}, "density_summation": {"density_summation"},
+          "wall_state": {"wall_state"}, "momentum_tvf": {"momentum_tvf", "neighbour_mean_pressure"},
+          "number_density": {"number_density"}, "shifting": {"shifting_velocity"}, "gas_forces": {"gas_forces"}}
+
+
+def pair_kernels():
+    """Every public function of the physics modules that takes the half neighbour list."""
+    import inspect
+
+    found = set()
+    for mod in (wcsph, tvf, shifting, gas):
+        for name, f in vars(mod).items():
+            if name.startswith("_") or not callable(f):
+                continue
+            try:
+                params = inspect.signature(getattr(f, "py_func", f)).parameters
+            except (TypeError, ValueError):
+                continue
+            if "half" in params:
+                found.add(name)
+    return found
+
+
+def test_every_pair_kernel_is_in_the_bitwise_test():
+    """A new pair kernel cannot escape the test below: it is found by its signature."""
+    assert set(COVERS) == set(KERNELS)
+    assert pair_kernels() == set().union(*COVERS.values())
+
+
 @pytest.mark.parametrize("name", list(KERNELS))
 def test_bitwise_the_same_for_any_row_order_and_slab_count(name):
     k = get_kernel("wendland_c2", 2)

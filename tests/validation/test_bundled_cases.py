@@ -35,11 +35,12 @@ def fluid_positions(out):
 
 
 def test_hydrostatic_tank_settles_to_the_exact_pressure(tmp_path):
-    """p = rho0 g (H - y) at t sqrt(g/H) = 20: L2 <= 1 % of rho0 g H, |v|max <= 0.01 sqrt(gH)."""
+    """p = rho0 g (H - y) at t sqrt(g/H) = 20: L2 <= 0.8 % of rho0 g H (measured 0.39 %),
+    |v|max <= 0.01 sqrt(gH) (measured 0.0068)."""
     case, out = run_case(tmp_path, "hydrostatic_tank_2d")
     err = evaluate(case, out)
     assert err["time_nondim"] >= 20 - 1e-9
-    assert err["error_pressure_l2"] <= 0.01, err
+    assert err["error_pressure_l2"] <= 0.008, err
     assert err["error_velocity_max"] <= 0.01, err
     first, last = read_snapshot(snapshots(out)[0]), read_snapshot(snapshots(out)[-1])
     m0 = first.fields["mass"][np.argsort(first.fields["id"])]
@@ -66,13 +67,14 @@ def test_dam_break_front_and_stability_to_T8(tmp_path):
 
 
 def test_taylor_green_decay_at_resolution_50(tmp_path):
-    """At t = 2: decay error of max|u| <= 1 % and L1 velocity error <= 5 % at resolution 50."""
+    """At t = 2, resolution 50: decay error of max|u| <= 1 % (measured 0.53 %), L1 velocity error
+    <= 1.3 % (measured 0.67 %)."""
     case, out = run_case(tmp_path, "taylor_green_2d")
     assert case["resolution"] == 50
     err = evaluate(case, out)
     assert abs(err["time"] - 2.0) < 1e-12
     assert err["error_decay"] <= 0.01, err
-    assert err["error_l1"] <= 0.05, err
+    assert err["error_l1"] <= 0.013, err
 
 
 def test_poiseuille_steady_profile(tmp_path):
@@ -83,10 +85,10 @@ def test_poiseuille_steady_profile(tmp_path):
 
 
 def test_couette_start_up(tmp_path):
-    """L2 of u(y) against the start-up series solution <= 1 % of the plate speed."""
+    """L2 of u(y) against the start-up series solution <= 0.04 % of the plate speed (measured 0.018 %)."""
     case, out = run_case(tmp_path, "couette_2d")
     err = evaluate(case, out)
-    assert err["error_velocity_l2"] <= 0.01, err
+    assert err["error_velocity_l2"] <= 0.0004, err
 
 
 def test_standing_wave_period_against_the_dispersion_relation(tmp_path):

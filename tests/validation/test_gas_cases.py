@@ -14,7 +14,8 @@ def test_sod_shock_tube_against_the_exact_riemann_solution(tmp_path):
     err = evaluate(case, out)
     assert err["particles_compared"] == 720 and abs(err["time"] - 0.2) < 1e-12
     assert err["error_l1_density"] <= 0.005, err
-    assert err["error_l1_velocity"] <= 0.01 and err["error_l1_pressure"] <= 0.005, err
+    # measured 0.0026, 0.0031, 0.0025
+    assert err["error_l1_velocity"] <= 0.0065 and err["error_l1_pressure"] <= 0.005, err
 
 
 def test_sedov_2d_shock_radius_and_energy(tmp_path):
@@ -29,7 +30,7 @@ def test_sedov_2d_shock_radius_and_energy(tmp_path):
 def test_sedov_3d_shock_radius_and_energy(tmp_path):
     case, out = run_case(tmp_path, "sedov_3d", "resolution=24", timeout=900)
     err = evaluate(case, out)
-    assert err["error_radius"] <= 0.03, err     # 24 particles across: one h is 5 % of R
+    assert err["error_radius"] <= 0.02, err     # measured 1.0 % (24 particles across: one h is 5 % of R)
     assert err["error_energy"] <= 1e-3, err
 
 
