@@ -33,10 +33,11 @@ import numba
 import numpy as np
 from mpi4py import MPI
 
-from . import compilation
+from . import compilation, exchange_check
 from .case import check_restart_compatible, dump_case, parse_yaml, validate
 from .decomposition import Decomposition, Domain
 from .errors import CaseError, UnstableError, make_output_folder, unwritable
+from .exchange_check import ExchangeCheck
 from .fields import FIELDS, FLUID, WALL, ParticleState
 from .integrator import drift, kick_scalar, kick_vector
 from .io import SnapshotError, read_snapshot, slab, write_snapshot
@@ -144,6 +145,8 @@ class Simulation:
         self.dec = Decomposition(self.comm, self.domain)
         self.state = ParticleState(case["dim"], self.scheme.fields, self.scheme.conserved)
         self.nl = NeighbourList()
+        # SPH_MPI_CHECK_EXCHANGES=1: stale ghost fields poisoned, undeclared writes caught
+        self.exchange_check = ExchangeCheck(self.state) if exchange_check.enabled() else None
         self.scratch = Scratch()  # the search's and the stages' per-row temporaries, one set for all
         self.grid = None  # the last step's cell grid: the next one reuses its arrays
         self.halo = None  # the halo plan, kept from step to step while it holds (_halo_plan)
@@ -426,7 +429,11 @@ class Simulation:
                     tm["halo"] += time.perf_counter() - t0
                     continue
                 stage, on_ghosts = item[1], item[2]
+                if self.exchange_check is not None:
+                    self.exchange_check.before(stage, item[3])
                 stage.run(StepData(st, self.nl, st.n_total if on_ghosts else st.n_owned, dt, self.t, self.scratch))
+                if self.exchange_check is not None:
+                    self.exchange_check.after(stage)
                 tm[stage.name] += time.perf_counter() - t0
                 if stage.reports:
                     code = stage.status()

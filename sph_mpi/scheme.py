@@ -454,7 +454,7 @@ def plan_exchanges(stages: list[Stage], always: tuple = ("x", "id", "kind")):
             program.append(("halo", stale))
             fresh |= set(stale)
         on_ghosts = st.per_row and all(f in fresh for f in st.reads)
-        program.append(("stage", st, on_ghosts))
+        program.append(("stage", st, on_ghosts, frozenset(fresh)))  # what ghosts hold current values of
         if on_ghosts:
             fresh |= set(st.writes)
         else:
