@@ -103,24 +103,18 @@ def run_main(argv) -> int:
         logging.getLogger("sph_mpi").setLevel(logging.WARNING)
     # A batch system's stop signal reaches every rank, not all at once: a rank whose run has
     # already stopped (and checkpointed) must not be killed by its own copy arriving late.
-    import signal
-
-    from .driver import STOP_SIGNALS
+    from . import signals
 
     def remember(signum, frame):  # before or after the stepping loop: recorded, acted on by all ranks
         sim._signal_seen = int(signum)
 
-    for sig in STOP_SIGNALS:
-        signal.signal(sig, remember)
+    signals.catch(remember)
     if args.restart:
         sim.restore(args.restart)
     else:
         sim.initialise()
     s = sim.run(args.steps)
-    # The checkpoint and summary are written: a copy of the stop signal that is still on its way
-    # has nothing left to stop (and Python's own exit would restore the fatal default).
-    for sig in STOP_SIGNALS:
-        signal.signal(sig, signal.SIG_IGN)
+    signals.ignore()  # the checkpoint and summary are written
     _say(comm, summary_paragraph(s, output))
     return 0
 

@@ -18,13 +18,9 @@ next dt. :meth:`Simulation.restore` continues from one on any number of ranks, b
 
 from __future__ import annotations
 
-import ctypes
 import gc
-import json
 import math
 import os
-import re
-import signal
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -33,16 +29,19 @@ import numba
 import numpy as np
 from mpi4py import MPI
 
-from . import compilation, exchange_check
-from .case import check_restart_compatible, dump_case, parse_yaml, validate
+from . import compilation, exchange_check, signals
+from .admission import check_memory, return_freed_heap
+from .case import check_restart_compatible, parse_yaml, validate
 from .decomposition import Decomposition, Domain
-from .errors import CaseError, UnstableError, make_output_folder, unwritable
+from .errors import CaseError, UnstableError
 from .exchange_check import ExchangeCheck
-from .fields import FIELDS, FLUID, WALL, ParticleState
+from .diagnostics import budget
+from .fields import FIELDS, WALL, ParticleState
+from .initial_state import initial_rows
 from .integrator import drift, kick_scalar, kick_vector
-from .io import SnapshotError, read_snapshot, slab, write_snapshot
-from .io.xdmf import SnapshotEntry, write_xdmf
+from .io import SnapshotError, read_snapshot
 from .log import get_logger
+from .run_folder import RunFolder
 from .neighbours import CellGrid, NeighbourList, cell_order
 from .physics.tvf import transport_velocity
 from .scheme import StepData, build_scheme
@@ -53,20 +52,6 @@ log = get_logger("driver")
 
 HALO_SKIN = 0.1  # halo plans reach this fraction of the radius further, to outlive a few steps
 REORDER_EVERY = 25  # steps between re-sorting owned rows by cell (locality only: results do not depend on it)
-STOP_SIGNALS = (signal.SIGTERM, signal.SIGUSR1, signal.SIGINT)
-BUDGET_CHUNK = 1 << 13  # rows per chunk of the energy and momentum sums
-
-
-def _return_freed_heap() -> None:
-    """Give the heap that set-up freed back to the system (glibc's malloc_trim; elsewhere nothing).
-
-    Building the particles frees many temporaries the size of the state; glibc keeps that heap
-    mapped, and a rank would otherwise carry a fifth more resident memory for the whole run.
-    """
-    try:
-        ctypes.CDLL(None).malloc_trim(0)
-    except (OSError, AttributeError):
-        pass
 
 
 def _freeze_long_lived() -> None:
@@ -80,56 +65,6 @@ def _freeze_long_lived() -> None:
     objects, and what it drops is still collected.
     """
     gc.freeze()
-
-
-def _available_memory() -> int | None:
-    """Bytes this process may still take (Linux): the node's MemAvailable, or less where its
-    control group has a limit (a batch job's --mem); None where neither can be read."""
-    found = []
-    try:
-        with open("/proc/meminfo") as f:
-            found += [int(line.split()[1]) * 1024 for line in f if line.startswith("MemAvailable:")]
-    except (OSError, ValueError, IndexError):
-        pass
-    headroom = _cgroup_headroom()
-    if headroom is not None:
-        found.append(headroom)
-    return min(found) if found else None
-
-
-def _cgroup_headroom() -> int | None:
-    """limit - usage of this process's memory control group (v2 or v1), None without a limit."""
-    root = Path("/sys/fs/cgroup")
-    try:
-        lines = Path("/proc/self/cgroup").read_text().splitlines()
-    except OSError:
-        return None
-    for line in lines:
-        if line.count(":") < 2:
-            continue
-        _, controllers, path = line.split(":", 2)
-        if controllers == "":  # v2: one hierarchy
-            files, bases = ("memory.max", "memory.current"), (root / path.lstrip("/"), root)
-        elif "memory" in controllers.split(","):
-            files, bases = ("memory.limit_in_bytes", "memory.usage_in_bytes"), (
-                root / "memory" / path.lstrip("/"), root / "memory")
-        else:
-            continue
-        for base in bases:  # inside a container its own group is mounted as the root
-            try:
-                limit, usage = ((base / f).read_text().strip() for f in files)
-                if limit == "max" or int(limit) >= 1 << 60:
-                    break  # no limit here
-                return max(int(limit) - int(usage), 0)
-            except (OSError, ValueError):
-                continue
-    return None
-
-
-# A lower bound of what a run holds per particle, in multiples of the state's row: the state,
-# the watchdog's copy, the cell grid and the neighbour list (measured: 3.0-3.4 in 2D, 2.9-3.3 in
-# 3D, held to peak, benchmarks/results/memory*.md).
-MEMORY_ROWS_AT_LEAST = 2.0
 
 
 class Simulation:
@@ -153,7 +88,7 @@ class Simulation:
         self._plan_radius, self._moved = 0.0, 0.0
         self.halo_plans = 0  # plans built (a kept one is replayed)
         self.output_dir = Path(output_dir) if output_dir is not None else None
-        self.overwrite = overwrite
+        self.folder = RunFolder(self.comm, self.output_dir, case, overwrite) if output_dir is not None else None
         self.t = 0.0
         self.step = 0
         self.dt = 0.0
@@ -164,9 +99,6 @@ class Simulation:
         self.max_imbalance_after_rebalance = 1.0
         self.ghost_fraction = 0.0
         self.dt_limits: dict[str, int] = defaultdict(int)
-        self.snapshots: list[str] = []
-        self.series: list[SnapshotEntry] = []      # what snapshots.xdmf describes
-        self.checkpoints: list[str] = []
         self._signal_seen = 0   # set by the signal handler, on this rank only
         self.stop_signal = 0    # the signal every rank has agreed on (in _next_dt's Allreduce)
         self.status = "running"
@@ -189,68 +121,6 @@ class Simulation:
     def _weights(self, kind: np.ndarray) -> np.ndarray:
         return np.where(kind == WALL, self.wall_weight, 1.0)
 
-    def _check_memory(self, rows: int) -> None:
-        """Refuse, before anything is built, a run that cannot fit in memory (collective).
-
-        A resolution mistyped by a factor of ten would otherwise end minutes into the set-up in
-        the kernel's OOM killer, without a word. The bound is a floor (the state's row times
-        MEMORY_ROWS_AT_LEAST), so a run it refuses could never have fitted.
-        """
-        comm = self.comm
-        per_rank = -(-rows // comm.size)
-        if comm.size > 1:
-            node = comm.Split_type(MPI.COMM_TYPE_SHARED)
-            here = node.size
-            node.Free()
-        else:
-            here = 1
-        need = per_rank * here * MEMORY_ROWS_AT_LEAST * self.state.row_bytes()
-        avail = _available_memory()
-        mine = (need / avail if avail else 0.0, need, avail or 0, here)
-        worst = max(comm.allgather(mine)) if comm.size > 1 else mine
-        if worst[0] > 1.0:
-            _, need, avail, here = worst
-            gib = 1024.0**3
-            raise CaseError(f"resolution {self.case['resolution']} gives {rows:.3g} particles: at least "
-                            f"{need / gib:.3g} GiB on a node running {here} of {comm.size} rank(s), which has "
-                            f"{avail / gib:.3g} GiB available; use more nodes or a lower resolution")
-
-    def _initial_rows(self) -> dict[str, np.ndarray]:
-        """This rank's slab of every builder, with ids from an exclusive scan of kept counts."""
-        comm, sch = self.comm, self.scheme
-        parts = []
-        id_base = 0
-        for b in sch.builders:
-            start, stop = slab(b.size(), comm.rank, comm.size)
-            pts = b.points(start, stop)
-            n = len(pts["x"])
-            offset = comm.exscan(n) if comm.size > 1 else 0
-            offset = offset or 0
-            total = comm.allreduce(n) if comm.size > 1 else n
-            pts["id"] = id_base + offset + np.arange(n, dtype=np.int64)
-            pts["kind"] = np.full(n, b.kind, np.int8)
-            parts.append(pts)
-            id_base += total
-            self.counts["wall" if b.kind == WALL else "fluid"] += total
-        dim = self.case["dim"]
-
-        def cat(f):
-            return np.concatenate([p[f] for p in parts])
-
-        rho = cat("rho")
-        # equal-mass gas states give their masses; lattices of spacing dx have m = rho dx^d
-        m = cat("m") if all("m" in p for p in parts) else rho * sch.dx**dim
-        rows = {"id": cat("id"), "kind": cat("kind"), "x": cat("x"), "v": cat("v"), "m": m}
-        if "rho" in sch.conserved:  # integrated (continuity); under summation it is recomputed
-            rows["rho"] = rho
-        if sch.variable_h:  # gas: u from the EOS, and a first h from the lattice density
-            rows["u"] = cat("p") / ((sch.gamma - 1.0) * rho)
-            rows["h"] = self.case["physics"]["gas"]["eta"] * (m / rho) ** (1.0 / dim)
-        for f in sch.conserved:  # rates (a, drho, ...) are zero until the first evaluation at t = 0
-            if f not in rows:
-                rows[f] = np.zeros((len(rho), dim) if FIELDS[f].vector else len(rho), dtype=FIELDS[f].dtype)
-        return rows
-
     def _distribute(self, rows: dict[str, np.ndarray]) -> None:
         """Partition the given rows (any rows on any rank) and move each to its owner."""
         self._total_weight = float(self.counts["fluid"] + self.wall_weight * self.counts["wall"])
@@ -271,12 +141,15 @@ class Simulation:
         """Build the initial particles, partition them, and evaluate the rates at t = 0."""
         t0 = time.perf_counter()
         # a floor by arithmetic first: an absurd resolution is refused before any count is made
-        self._check_memory(sum(b.at_least() for b in self.scheme.builders))
-        self._check_memory(sum(b.kept() for b in self.scheme.builders))
-        if self.output_dir is not None:
-            self._claim_output()
-            self._prepare_output()
-        self._distribute(self._initial_rows())
+        check_memory(self.comm, sum(b.at_least() for b in self.scheme.builders), self.state.row_bytes(),
+                     self.case["resolution"])
+        check_memory(self.comm, sum(b.kept() for b in self.scheme.builders), self.state.row_bytes(),
+                     self.case["resolution"])
+        if self.folder is not None:
+            self.folder.claim()
+            self.folder.prepare()
+        rows, self.counts = initial_rows(self.comm, self.scheme, self.case)
+        self._distribute(rows)
         if self.scheme.transport:
             transport_velocity(self.state["vt"], self.state["v"], self.state["at"], self.state["kind"],
                                self.state.n_owned, 0.0)
@@ -285,7 +158,7 @@ class Simulation:
         self._run_stages(0.0)
         self.dt = self._next_dt()
         self._budget0 = self.budget()
-        _return_freed_heap()
+        return_freed_heap()
         self.timers["setup"] += time.perf_counter() - t0
         if self.output_dir is not None:
             self.write_snapshot()
@@ -298,8 +171,8 @@ class Simulation:
         the next step is the step the interrupted run would have taken.
         """
         t0 = time.perf_counter()
-        if self.output_dir is not None:
-            self._prepare_output()
+        if self.folder is not None:
+            self.folder.prepare()
         try:
             snap = read_snapshot(path, comm=self.comm)
         except SnapshotError as exc:
@@ -307,7 +180,7 @@ class Simulation:
         if not snap.attrs.get("checkpoint"):
             raise CaseError(f"--restart: {path} is a snapshot, not a checkpoint (use checkpoint_*.h5)")
         check_restart_compatible(validate(parse_yaml(snap.attrs["case"], str(path))), self.case)
-        self._check_memory(snap.total)  # on fewer ranks than wrote it, a run may no longer fit
+        check_memory(self.comm, snap.total, self.state.row_bytes(), self.case["resolution"])  # fewer ranks: may not fit
         by_dataset = {FIELDS[f].dataset: f for f in self.state.conserved}
         rows = {by_dataset[k]: v for k, v in snap.fields.items() if k in by_dataset}
         missing = set(self.state.conserved) - set(rows)
@@ -319,10 +192,10 @@ class Simulation:
         self._distribute(rows)
         self._budget0 = self.budget()
         del snap, rows
-        _return_freed_heap()
+        return_freed_heap()
         self.timers["setup"] += time.perf_counter() - t0
-        if self.output_dir is not None:
-            self._rebuild_series()
+        if self.folder is not None:
+            self.folder.rebuild_series(self.step)
 
     # ------------------------------------------------------------------ stepping
     def _reach(self) -> float:
@@ -490,22 +363,8 @@ class Simulation:
         return dt
 
     def budget(self) -> dict:
-        """Total energy and momentum of the fluid (collective): kinetic sum m |v|^2 / 2, potential
-        -sum m g . x in the body force, internal sum m u when the scheme carries u."""
-        st = self.state
-        g = np.asarray(self.case["physics"]["gravity"], float)
-        local = np.zeros(4 + st.dim)
-        for lo in range(0, st.n_owned, BUDGET_CHUNK):  # in chunks: no temporaries the size of the state
-            rows = slice(lo, min(lo + BUDGET_CHUNK, st.n_owned))
-            fl = st["kind"][rows] == FLUID
-            m, v, x = st["m"][rows][fl], st["v"][rows][fl], st["x"][rows][fl]
-            local += np.concatenate([[0.5 * (m * (v * v).sum(axis=1)).sum(), -(m * (x @ g)).sum(),
-                                      (m * st["u"][rows][fl]).sum() if "u" in st.names else 0.0,
-                                      (m * np.linalg.norm(v, axis=1)).sum()], (m[:, None] * v).sum(axis=0)])
-        tot = self.comm.allreduce(local) if self.comm.size > 1 else local
-        return {"kinetic": float(tot[0]), "potential": float(tot[1]), "internal": float(tot[2]),
-                "total": float(tot[0] + tot[1] + tot[2]), "momentum": tot[4:].tolist(),
-                "momentum_magnitude_sum": float(tot[3])}
+        """Total energy and momentum of the fluid (collective; :func:`diagnostics.budget`)."""
+        return budget(self.comm, self.state, self.case["physics"]["gravity"])
 
     def _unstable(self, message: str) -> None:
         """Every rank got here at the same step: checkpoint the last good state and stop."""
@@ -560,7 +419,7 @@ class Simulation:
         next_out = self._next_output_time()
         last_report = t_start
         stop_step = None if max_steps is None else self.step + max_steps
-        previous = {sig: signal.signal(sig, self._on_signal) for sig in STOP_SIGNALS}
+        previous = signals.catch(self._on_signal)
         frozen = False
         try:
             while self.t < t_end * (1 - 1e-12) and (stop_step is None or self.step < stop_step):
@@ -589,7 +448,7 @@ class Simulation:
             stepping = time.perf_counter() - t_start
             self.timers["stepping"] += stepping
             if self.stop_signal:
-                self.status = f"interrupted by {signal.Signals(self.stop_signal).name}"
+                self.status = f"interrupted by {signals.name(self.stop_signal)}"
                 log.warning(f"{self.status} at step {self.step}, t = {self.t:.6g} s: writing a checkpoint")
             else:
                 self.status = "completed" if self.t >= t_end * (1 - 1e-12) else "stopped after --steps"
@@ -602,8 +461,7 @@ class Simulation:
             if frozen:
                 gc.unfreeze()  # back to the collector's care: a later run or a test may drop them
             # Only now: the same signal reaches every rank, some after the others have stopped.
-            for sig, handler in previous.items():
-                signal.signal(sig, handler)
+            signals.restore(previous)
 
     def _on_signal(self, signum, frame) -> None:
         # Only a flag: the ranks agree on it in the next step's Allreduce and stop together
@@ -628,95 +486,31 @@ class Simulation:
                  f"{rate:.0f} steps/s  ETA {eta:.0f} s")
 
     # ------------------------------------------------------------------ output
-    RUN_FILES = ("snapshot_*.h5", "checkpoint_*.h5", "snapshots.xdmf", "summary.json", "case.yaml")
-
-    def _claim_output(self) -> None:
-        """A fresh run never mixes its files with another run's: refuse, or with --overwrite remove
-        that run's files (and nothing else) first."""
-        old = []
-        if self.comm.rank == 0 and self.output_dir.is_dir():
-            old = sorted(str(p) for pat in self.RUN_FILES[:2] for p in self.output_dir.glob(pat))
-        old = self.comm.bcast(old)
-        if old and not self.overwrite:
-            raise CaseError(f"output folder {self.output_dir} already holds a run ({os.path.basename(old[0])}, ...): "
-                            "choose another --output, continue it with --restart, or replace it with --overwrite")
-        if old and self.comm.rank == 0:
-            for pat in self.RUN_FILES:
-                for p in self.output_dir.glob(pat):
-                    p.unlink()
-        self.comm.Barrier()
-
-    def _prepare_output(self) -> None:
-        """Rank 0 creates the folder and writes case.yaml; its verdict is every rank's, so a folder
-        that cannot be made (a file in the way, no permission) stops all ranks with one line
-        instead of leaving the others waiting for rank 0."""
-        problem = None
-        if self.comm.rank == 0:
-            try:
-                make_output_folder(self.output_dir)
-                (self.output_dir / "case.yaml").write_text(dump_case(self.case))
-            except CaseError as exc:
-                problem = str(exc)
-            except OSError as exc:
-                problem = str(unwritable(self.output_dir, exc))
-        problem = self.comm.bcast(problem)
-        if problem is not None:
-            raise CaseError(problem)
-
     def snapshot_fields(self) -> dict[str, np.ndarray]:
         return {FIELDS[f].dataset: self.state.owned(f) for f in self.output_fields}
 
     def write_snapshot(self) -> str:
         t0 = time.perf_counter()
-        path = self.output_dir / f"snapshot_{self.step:06d}.h5"
-        fields = self.snapshot_fields()
-        write_snapshot(self.comm, path, fields, step=self.step, time=self.t, dim=self.case["dim"],
-                       attrs={"case": dump_case(self.case)})
-        self.snapshots.append(str(path))
-        self._add_to_series(path, fields)
+        path = self.folder.write_snapshot(self.snapshot_fields(), self.step, self.t,
+                                          self.counts["fluid"] + self.counts["wall"])
         self.timers["output"] += time.perf_counter() - t0
-        return str(path)
-
-    def _add_to_series(self, path, fields) -> None:
-        rows = self.counts["fluid"] + self.counts["wall"]
-        entry = SnapshotEntry(os.path.basename(path), self.t, self.step, rows,
-                              {k: (a.shape[1:], a.dtype.str) for k, a in fields.items()})
-        self.series = [e for e in self.series if e.step != self.step] + [entry]
-        if self.comm.rank == 0:
-            write_xdmf(self.output_dir / "snapshots.xdmf", self.series, self.case["dim"])
-
-    def _rebuild_series(self) -> None:
-        """After a restart: the snapshots already in the folder up to the restart step."""
-        entries = []
-        if self.comm.rank == 0:
-            for fn in sorted(self.output_dir.glob("snapshot_*.h5")):
-                step = int(re.findall(r"(\d+)", fn.name)[0])
-                if step > self.step:
-                    continue  # written after the checkpoint: the continued run writes it again
-                s = read_snapshot(fn)
-                entries.append(SnapshotEntry(fn.name, s.time, s.step, s.total,
-                                             {k: (a.shape[1:], a.dtype.str) for k, a in s.fields.items()}))
-        self.series = self.comm.bcast(entries)
-        self.snapshots = [str(self.output_dir / e.file) for e in self.series]
-        if self.comm.rank == 0 and self.series:
-            write_xdmf(self.output_dir / "snapshots.xdmf", self.series, self.case["dim"])
+        return path
 
     def write_checkpoint(self) -> str:
         """Every conserved field and the integrator state; the oldest beyond ``checkpoints_kept`` go."""
         t0 = time.perf_counter()
-        path = self.output_dir / f"checkpoint_{self.step:06d}.h5"
         fields = {FIELDS[f].dataset: self.state.owned(f) for f in self.state.conserved}
-        write_snapshot(self.comm, path, fields, step=self.step, time=self.t, dim=self.case["dim"],
-                       attrs={"case": dump_case(self.case), "checkpoint": 1, "dt": self.dt})
-        self.checkpoints = [c for c in self.checkpoints if c != str(path)] + [str(path)]
-        keep = self.case["output"]["checkpoints_kept"]
-        if self.comm.rank == 0:
-            for old in self.checkpoints[:-keep]:
-                if os.path.exists(old):
-                    os.remove(old)
-        self.checkpoints = self.checkpoints[-keep:]
+        path = self.folder.write_checkpoint(fields, self.step, self.t, self.dt)
         self.timers["output"] += time.perf_counter() - t0
-        return str(path)
+        return path
+
+    @property
+    def snapshots(self) -> list[str]:
+        return self.folder.snapshots if self.folder is not None else []
+
+    @property
+    def checkpoints(self) -> list[str]:
+        return self.folder.checkpoints if self.folder is not None else []
 
     def summary(self, steps: int, stepping_seconds: float, status: str) -> dict:
         n = self.counts["fluid"] + self.counts["wall"]
@@ -755,8 +549,8 @@ class Simulation:
             "budget_start": b0,
             "budget_end": b1,
         }
-        if self.output_dir is not None and self.comm.rank == 0:
-            (self.output_dir / "summary.json").write_text(json.dumps(s, indent=2) + "\n")
+        if self.folder is not None:
+            self.folder.write_summary(s)
         return s
 
 

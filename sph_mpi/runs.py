@@ -40,7 +40,7 @@ def run_one(case_name, resolution, ranks, sets, out, timeout, steps=None):
 
 def describe(case: dict, scheme) -> list[str]:
     """What ``--check`` prints: the resolved setup, the stages in order and the fields."""
-    from .driver import MEMORY_ROWS_AT_LEAST
+    from .admission import MEMORY_ROWS_AT_LEAST
     from .fields import FIELDS, WALL, row_bytes
 
     counts = {"fluid": 0, "wall": 0}

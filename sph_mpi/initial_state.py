@@ -1,0 +1,48 @@
+"""The initial particles: each rank builds its own slab of every builder (no rank ever holds the
+whole initial state), and global ids follow from an exclusive scan of the kept counts."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .fields import FIELDS, WALL
+from .io import slab
+
+
+def initial_rows(comm, scheme, case) -> tuple[dict[str, np.ndarray], dict[str, int]]:
+    """This rank's slab of every builder, with ids from an exclusive scan of kept counts; and the
+    global counts of fluid and wall particles."""
+    sch = scheme
+    counts = {"fluid": 0, "wall": 0}
+    parts = []
+    id_base = 0
+    for b in sch.builders:
+        start, stop = slab(b.size(), comm.rank, comm.size)
+        pts = b.points(start, stop)
+        n = len(pts["x"])
+        offset = comm.exscan(n) if comm.size > 1 else 0
+        offset = offset or 0
+        total = comm.allreduce(n) if comm.size > 1 else n
+        pts["id"] = id_base + offset + np.arange(n, dtype=np.int64)
+        pts["kind"] = np.full(n, b.kind, np.int8)
+        parts.append(pts)
+        id_base += total
+        counts["wall" if b.kind == WALL else "fluid"] += total
+    dim = case["dim"]
+
+    def cat(f):
+        return np.concatenate([p[f] for p in parts])
+
+    rho = cat("rho")
+    # equal-mass gas states give their masses; lattices of spacing dx have m = rho dx^d
+    m = cat("m") if all("m" in p for p in parts) else rho * sch.dx**dim
+    rows = {"id": cat("id"), "kind": cat("kind"), "x": cat("x"), "v": cat("v"), "m": m}
+    if "rho" in sch.conserved:  # integrated (continuity); under summation it is recomputed
+        rows["rho"] = rho
+    if sch.variable_h:  # gas: u from the EOS, and a first h from the lattice density
+        rows["u"] = cat("p") / ((sch.gamma - 1.0) * rho)
+        rows["h"] = case["physics"]["gas"]["eta"] * (m / rho) ** (1.0 / dim)
+    for f in sch.conserved:  # rates (a, drho, ...) are zero until the first evaluation at t = 0
+        if f not in rows:
+            rows[f] = np.zeros((len(rho), dim) if FIELDS[f].vector else len(rho), dtype=FIELDS[f].dtype)
+    return rows, counts

@@ -1,0 +1,106 @@
+"""A run's output folder: its claim, case.yaml, the snapshots and their XDMF series, rotated
+checkpoints and summary.json. Knows files and a communicator, not the physics."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+from pathlib import Path
+
+from .case import dump_case
+from .errors import CaseError, make_output_folder, unwritable
+from .io import read_snapshot, write_snapshot
+from .io.xdmf import SnapshotEntry, write_xdmf
+
+
+class RunFolder:
+    """The files of one run in ``path``; every method is collective over ``comm``."""
+
+    RUN_FILES = ("snapshot_*.h5", "checkpoint_*.h5", "snapshots.xdmf", "summary.json", "case.yaml")
+
+    def __init__(self, comm, path, case: dict, overwrite: bool = False):
+        self.comm, self.path, self.case, self.overwrite = comm, Path(path), case, overwrite
+        self.snapshots: list[str] = []
+        self.series: list[SnapshotEntry] = []  # what snapshots.xdmf describes
+        self.checkpoints: list[str] = []
+
+    def claim(self) -> None:
+        """A fresh run never mixes its files with another run's: refuse, or with --overwrite remove
+        that run's files (and nothing else) first."""
+        old = []
+        if self.comm.rank == 0 and self.path.is_dir():
+            old = sorted(str(p) for pat in self.RUN_FILES[:2] for p in self.path.glob(pat))
+        old = self.comm.bcast(old)
+        if old and not self.overwrite:
+            raise CaseError(f"output folder {self.path} already holds a run ({os.path.basename(old[0])}, ...): "
+                            "choose another --output, continue it with --restart, or replace it with --overwrite")
+        if old and self.comm.rank == 0:
+            for pat in self.RUN_FILES:
+                for p in self.path.glob(pat):
+                    p.unlink()
+        self.comm.Barrier()
+
+    def prepare(self) -> None:
+        """Rank 0 creates the folder and writes case.yaml; its verdict is every rank's, so a folder
+        that cannot be made (a file in the way, no permission) stops all ranks with one line
+        instead of leaving the others waiting for rank 0."""
+        problem = None
+        if self.comm.rank == 0:
+            try:
+                make_output_folder(self.path)
+                (self.path / "case.yaml").write_text(dump_case(self.case))
+            except CaseError as exc:
+                problem = str(exc)
+            except OSError as exc:
+                problem = str(unwritable(self.path, exc))
+        problem = self.comm.bcast(problem)
+        if problem is not None:
+            raise CaseError(problem)
+
+    def write_snapshot(self, fields: dict, step: int, t: float, rows: int) -> str:
+        """snapshot_NNNNNN.h5 of ``fields`` (this rank's rows; ``rows`` in all), and the series."""
+        path = self.path / f"snapshot_{step:06d}.h5"
+        write_snapshot(self.comm, path, fields, step=step, time=t, dim=self.case["dim"],
+                       attrs={"case": dump_case(self.case)})
+        self.snapshots.append(str(path))
+        entry = SnapshotEntry(os.path.basename(path), t, step, rows,
+                              {k: (a.shape[1:], a.dtype.str) for k, a in fields.items()})
+        self.series = [e for e in self.series if e.step != step] + [entry]
+        if self.comm.rank == 0:
+            write_xdmf(self.path / "snapshots.xdmf", self.series, self.case["dim"])
+        return str(path)
+
+    def rebuild_series(self, step: int) -> None:
+        """After a restart: the snapshots already in the folder up to the restart step."""
+        entries = []
+        if self.comm.rank == 0:
+            for fn in sorted(self.path.glob("snapshot_*.h5")):
+                if int(re.findall(r"(\d+)", fn.name)[0]) > step:
+                    continue  # written after the checkpoint: the continued run writes it again
+                s = read_snapshot(fn)
+                entries.append(SnapshotEntry(fn.name, s.time, s.step, s.total,
+                                             {k: (a.shape[1:], a.dtype.str) for k, a in s.fields.items()}))
+        self.series = self.comm.bcast(entries)
+        self.snapshots = [str(self.path / e.file) for e in self.series]
+        if self.comm.rank == 0 and self.series:
+            write_xdmf(self.path / "snapshots.xdmf", self.series, self.case["dim"])
+
+    def write_checkpoint(self, fields: dict, step: int, t: float, dt: float) -> str:
+        """checkpoint_NNNNNN.h5: every conserved field and the next dt; the oldest beyond
+        ``output.checkpoints_kept`` go."""
+        path = self.path / f"checkpoint_{step:06d}.h5"
+        write_snapshot(self.comm, path, fields, step=step, time=t, dim=self.case["dim"],
+                       attrs={"case": dump_case(self.case), "checkpoint": 1, "dt": dt})
+        self.checkpoints = [c for c in self.checkpoints if c != str(path)] + [str(path)]
+        keep = self.case["output"]["checkpoints_kept"]
+        if self.comm.rank == 0:
+            for old in self.checkpoints[:-keep]:
+                if os.path.exists(old):
+                    os.remove(old)
+        self.checkpoints = self.checkpoints[-keep:]
+        return str(path)
+
+    def write_summary(self, summary: dict) -> None:
+        if self.comm.rank == 0:
+            (self.path / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
