@@ -145,7 +145,8 @@ class FluidBlock(Builder):
         if not self.wave:
             return self.size()
         trough = self.hi[-1] - abs(self.wave["amplitude"])
-        below = _centres_within(self.lo[-1], int(self.counts[-1]), self.dx, self.lo[-1], np.nextafter(trough, -math.inf))
+        below = _centres_within(self.lo[-1], int(self.counts[-1]), self.dx, self.lo[-1],
+                                np.nextafter(trough, -math.inf))
         return below * _product(self.counts[:-1])
 
     def _surface(self, x):

@@ -23,7 +23,6 @@ import math
 import os
 import time
 from collections import defaultdict
-from pathlib import Path
 
 import numba
 import numpy as np
@@ -87,8 +86,8 @@ class Simulation:
         self.halo = None  # the halo plan, kept from step to step while it holds (_halo_plan)
         self._plan_radius, self._moved = 0.0, 0.0
         self.halo_plans = 0  # plans built (a kept one is replayed)
-        self.output_dir = Path(output_dir) if output_dir is not None else None
-        self.folder = RunFolder(self.comm, self.output_dir, case, overwrite) if output_dir is not None else None
+        # the run's files (None: a run that writes nothing, as in the benchmarks)
+        self.folder = RunFolder(self.comm, output_dir, case, overwrite) if output_dir is not None else None
         self.t = 0.0
         self.step = 0
         self.dt = 0.0
@@ -121,6 +120,10 @@ class Simulation:
     def _weights(self, kind: np.ndarray) -> np.ndarray:
         return np.where(kind == WALL, self.wall_weight, 1.0)
 
+    def _admit(self, rows: int) -> None:
+        """Refuse a run of ``rows`` particles that cannot fit in memory (collective; admission.py)."""
+        check_memory(self.comm, rows, self.state.row_bytes(), self.case["resolution"])
+
     def _distribute(self, rows: dict[str, np.ndarray]) -> None:
         """Partition the given rows (any rows on any rank) and move each to its owner."""
         self._total_weight = float(self.counts["fluid"] + self.wall_weight * self.counts["wall"])
@@ -141,10 +144,8 @@ class Simulation:
         """Build the initial particles, partition them, and evaluate the rates at t = 0."""
         t0 = time.perf_counter()
         # a floor by arithmetic first: an absurd resolution is refused before any count is made
-        check_memory(self.comm, sum(b.at_least() for b in self.scheme.builders), self.state.row_bytes(),
-                     self.case["resolution"])
-        check_memory(self.comm, sum(b.kept() for b in self.scheme.builders), self.state.row_bytes(),
-                     self.case["resolution"])
+        self._admit(sum(b.at_least() for b in self.scheme.builders))
+        self._admit(sum(b.kept() for b in self.scheme.builders))
         if self.folder is not None:
             self.folder.claim()
             self.folder.prepare()
@@ -160,7 +161,7 @@ class Simulation:
         self._budget0 = self.budget()
         return_freed_heap()
         self.timers["setup"] += time.perf_counter() - t0
-        if self.output_dir is not None:
+        if self.folder is not None:
             self.write_snapshot()
 
     def restore(self, path) -> None:
@@ -180,7 +181,7 @@ class Simulation:
         if not snap.attrs.get("checkpoint"):
             raise CaseError(f"--restart: {path} is a snapshot, not a checkpoint (use checkpoint_*.h5)")
         check_restart_compatible(validate(parse_yaml(snap.attrs["case"], str(path))), self.case)
-        check_memory(self.comm, snap.total, self.state.row_bytes(), self.case["resolution"])  # fewer ranks: may not fit
+        self._admit(snap.total)  # on fewer ranks than wrote it, a run may no longer fit
         by_dataset = {FIELDS[f].dataset: f for f in self.state.conserved}
         rows = {by_dataset[k]: v for k, v in snap.fields.items() if k in by_dataset}
         missing = set(self.state.conserved) - set(rows)
@@ -369,7 +370,7 @@ class Simulation:
     def _unstable(self, message: str) -> None:
         """Every rank got here at the same step: checkpoint the last good state and stop."""
         self.status = "unstable: " + message
-        if self.output_dir is not None:
+        if self.folder is not None:
             self.write_snapshot()  # what went wrong, for a look in ParaView
             if self._backup.held:
                 b = self._backup
@@ -430,7 +431,7 @@ class Simulation:
                 if not frozen:  # after the first step: every numba function is loaded by now
                     _freeze_long_lived()
                     frozen = True
-                if self.output_dir is not None:
+                if self.folder is not None:
                     write = False
                     if out["every_steps"] is not None:
                         write = self.step % out["every_steps"] == 0
@@ -452,7 +453,7 @@ class Simulation:
                 log.warning(f"{self.status} at step {self.step}, t = {self.t:.6g} s: writing a checkpoint")
             else:
                 self.status = "completed" if self.t >= t_end * (1 - 1e-12) else "stopped after --steps"
-            if self.output_dir is not None:
+            if self.folder is not None:
                 if not self.snapshots or not self.snapshots[-1].endswith(f"{self.step:06d}.h5"):
                     self.write_snapshot()
                 self.write_checkpoint()

@@ -62,7 +62,8 @@ def describe(case: dict, scheme) -> list[str]:
         role = "conserved" if f in scheme.conserved else "derived"
         lines.append(f"  {f:6s} {FIELDS[f].dataset:22s} {FIELDS[f].unit:10s} {role}")
     t = case["time"]
-    lines.append(f"time: to t = {t['end']:g} s, " + (f"fixed dt {t['dt']:g} s" if t["dt"] else f"adaptive dt, CFL {t['cfl']:g}"))
+    dt = f"fixed dt {t['dt']:g} s" if t["dt"] else f"adaptive dt, CFL {t['cfl']:g}"
+    lines.append(f"time: to t = {t['end']:g} s, {dt}")
     return lines
 
 

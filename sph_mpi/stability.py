@@ -121,7 +121,6 @@ def stability(output, only=None, log=print):
     output = make_output_folder(output)
     rows = []
     for name, case_name, sets, why, steps, expected in SUITE:
-        assert expected in EXPECTATIONS, name
         if only and name not in only:
             continue
         out = output / "runs" / name
@@ -154,7 +153,8 @@ def stability(output, only=None, log=print):
             lim = max(s["dt_limited_by"], key=s["dt_limited_by"].get)
             notes = (notes + "; " if notes else "") + f"dt set by the {lim} limit"
         rows.append({"case": name, "stiff because": why, "expected": expected, "steps": s.get("steps", ""),
-                     "outcome": outcome, "as expected": "yes" if as_expected(expected, rc, close) else "NO", "energy drift": "" if e is None else f"{e:.3e}",
+                     "outcome": outcome, "as expected": "yes" if as_expected(expected, rc, close) else "NO",
+                     "energy drift": "" if e is None else f"{e:.3e}",
                      "momentum drift": "" if p is None else f"{p:.3e}", "wall seconds": f"{wall:.1f}",
                      "notes": notes})
     cols = ["case", "stiff because", "expected", "steps", "outcome", "as expected", "energy drift",

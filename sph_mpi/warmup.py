@@ -10,7 +10,6 @@ for the decomposition's kernels (migration and halos exist only with several ran
 from __future__ import annotations
 
 import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -24,6 +23,7 @@ def warm(log=print) -> int:
     from .cases import bundled_cases
     from .case import load_case
     from .driver import Simulation
+    from .runs import run_one
 
     t0 = time.perf_counter()
     for name in bundled_cases():
@@ -31,15 +31,12 @@ def warm(log=print) -> int:
         sim.initialise()
         sim.run(max_steps=2)
         log(f"warm-up: {name} compiled ({time.perf_counter() - t0:.0f} s so far)")
-    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-               OMPI_MCA_rmaps_base_oversubscribe="1")
     with tempfile.TemporaryDirectory() as tmp:
         for name in TWO_RANKS:
-            cmd = ["mpirun", "-n", "2", sys.executable, "-m", "sph_mpi", name, "--steps", "2", "-q",
-                   "--output", os.path.join(tmp, name)]
-            r = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=900)
-            if r.returncode != 0:
-                log(f"warm-up: {name} on 2 ranks failed (exit {r.returncode}): {r.stderr.strip()[-300:]}")
+            resolution = load_case(name)["resolution"]
+            rc, _, last = run_one(name, resolution, 2, [], os.path.join(tmp, name), 900, steps=2)
+            if rc != 0:
+                log(f"warm-up: {name} on 2 ranks failed (exit {rc}): {last}")
                 return 1
             log(f"warm-up: {name} on 2 ranks compiled ({time.perf_counter() - t0:.0f} s so far)")
     return 0

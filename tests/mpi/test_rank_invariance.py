@@ -95,4 +95,5 @@ def test_two_numba_threads_give_bitwise_the_same_run(tmp_path, name):
         finals[ranks, threads] = _sorted_final(out)[1]
     for key in ((1, 2), (2, 2)):
         for k in finals[1, 1]:
-            assert np.array_equal(finals[1, 1][k], finals[key][k]), f"{name}: field {k} differs with {key} (ranks, threads)"
+            assert np.array_equal(finals[1, 1][k], finals[key][k]), \
+                f"{name}: field {k} differs with {key} (ranks, threads)"

@@ -144,15 +144,17 @@ def _limited(gib):
     return limit
 
 
-@pytest.mark.parametrize("name", [c for c in sorted(__import__("sph_mpi.cases", fromlist=["x"]).bundled_cases())])
+@pytest.mark.parametrize("name", sorted(bundled_cases()))
 def test_an_absurd_resolution_is_refused_before_anything_large_is_allocated(tmp_path, name):
     """resolution 1e9 (a typo): one case-error line and exit 2, under a 3 GiB address-space limit
     (it once ended in a numpy MemoryError from a builder counting its wall lattice, and an int64
     particle count that overflowed to a negative number)."""
     out = tmp_path / "run"
-    r = subprocess.run([sys.executable, "-m", "sph_mpi", name, "--set", "resolution=1000000000", "--output", str(out)],
+    cmd = [sys.executable, "-m", "sph_mpi", name, "--set", "resolution=1000000000", "--output", str(out)]
+    r = subprocess.run(cmd,
                        capture_output=True, text=True, cwd=tmp_path, timeout=120, preexec_fn=_limited(3))
     said = [line for line in r.stderr.splitlines() if line.startswith("sph-mpi:")]
     assert r.returncode == 2 and len(said) == 1, r.stderr
-    assert said[0].startswith("sph-mpi: case error: resolution 1000000000 gives ") and " particles: at least " in said[0]
+    assert said[0].startswith("sph-mpi: case error: resolution 1000000000 gives ")
+    assert " particles: at least " in said[0]
     assert "Traceback" not in r.stderr and not out.exists()

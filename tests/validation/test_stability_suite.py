@@ -1,6 +1,7 @@
 """The stiff and extreme suite: every entry ends the way it says it will (completes, is caught,
 clumps or does not), and `sph-mpi stability` fails when one does not."""
 
+import csv
 import json
 import subprocess
 import sys
@@ -28,7 +29,8 @@ def _suite(tmp_path, entries):
     out = tmp_path / "suite"
     r = subprocess.run([sys.executable, "-m", "sph_mpi", "stability", "--output", str(out), "--only", ",".join(entries)],
                        capture_output=True, text=True, timeout=1200)
-    rows = list(__import__("csv").DictReader(open(out / "stability.csv")))
+    with open(out / "stability.csv") as f:
+        rows = list(csv.DictReader(f))
     return r, rows
 
 
