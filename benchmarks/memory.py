@@ -43,16 +43,16 @@ def one(case, resolution, steps, sets=()):
     n = sim.counts["fluid"] + sim.counts["wall"]
     arrays = {
         "state": sim.state.nbytes(),
-        "neighbour_list": sim.nl.nbytes,
-        "cell_grid": sim.grid.nbytes,
-        "scratch": sim.scratch.nbytes + sum(s._flag.nbytes for s in sim.scheme.stages if hasattr(s, "_flag")),
+        "neighbour_list": sim.stepper.nl.nbytes,
+        "cell_grid": sim.stepper.grid.nbytes,
+        "scratch": sim.stepper.scratch.nbytes + sum(s._flag.nbytes for s in sim.scheme.stages if hasattr(s, "_flag")),
         "watchdog_backup": sim._backup.nbytes,
         "watchdog_flags": sim.watchdog._flag.nbytes,
     }
     return {"particles": n, "rss_added": rss1 - rss0, "bytes_per_particle": (rss1 - rss0) / n,
             "peak_added": hwm - rss0,
             "peak_rss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
-            "arrays": arrays, "pairs_per_particle": sim.nl.pairs / max(sim.state.n_owned, 1)}
+            "arrays": arrays, "pairs_per_particle": sim.stepper.nl.pairs / max(sim.state.n_owned, 1)}
 
 
 def _rss() -> int:

@@ -46,7 +46,7 @@ def measure(case_name, resolution, steps, repeats, sets, warmup=300, threads=1, 
     elapsed, timers = best
     n_total = sim.counts["fluid"] + sim.counts["wall"]
     per_stage = {k: comm.allreduce(v, op=MPI.MAX) / steps for k, v in timers.items() if k != "stepping"}
-    pairs = comm.allreduce(sim.nl.pairs)
+    pairs = comm.allreduce(sim.stepper.nl.pairs)
     rss = comm.allreduce(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
     return {
         "case": case_name, "resolution": resolution, "ranks": comm.size, "threads": threads,
@@ -62,7 +62,7 @@ def measure(case_name, resolution, steps, repeats, sets, warmup=300, threads=1, 
         "peak_rss_bytes_per_particle": rss / n_total,
         "state_bytes_per_particle": comm.allreduce(sim.state.nbytes()) / n_total,
         "ghost_fraction": comm.allreduce(sim.state.n_ghost) / n_total,
-        "load_imbalance": sim.imbalance,
+        "load_imbalance": sim.balance.imbalance,
     }
 
 

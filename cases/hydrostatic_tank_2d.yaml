@@ -30,6 +30,8 @@ time:
   end: 6.386           # t sqrt(g/H) = 20
   cfl: 0.25
 output:
-  every: 0.3193        # 20 snapshots
+  every: 0.01          # over the last 0.64 s (4.6 periods of the acoustic ringing, 4 H / c0 = 0.14 s)
+  start: 5.746
 reference:
+  average_over: 0.64   # each particle's pressure averaged over the ringing
   type: hydrostatic

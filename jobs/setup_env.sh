@@ -59,7 +59,8 @@ warm_kernels() {
 
 # 2. Fast path: everything is already there and was built from the same inputs.
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ] \
-   && "$venv/bin/python" -c "import h5py, mpi4py, numba, yaml, sph_mpi; assert h5py.get_config().mpi" 2>/dev/null; then
+   && "$venv/bin/python" -c "import h5py, mpi4py, numba, yaml, sph_mpi, vtkmodules; assert h5py.get_config().mpi" \
+      2>/dev/null; then
   warm_kernels
   say "up to date ($venv)"
   exit 0
@@ -70,7 +71,7 @@ fi
 pip="$venv/bin/python -m pip"
 $pip install -q --upgrade pip
 $pip install -q -c jobs/constraints.txt "setuptools>=77" wheel packaging "cython>=3,<4" pkgconfig \
-  numpy "mpi4py>=4" numba pyyaml matplotlib pytest
+  numpy "mpi4py>=4" numba pyyaml matplotlib pytest vtk
 
 # 4. h5py against the parallel HDF5. Never with build isolation: it would compile mpi4py from
 #    source (that build has grown past 20 GiB here). pip's wheel cache does not know which MPI a

@@ -17,6 +17,7 @@ import math
 import numpy as np
 
 from .fields import FLUID, WALL
+from .materials import material_table
 
 
 class Builder:
@@ -107,8 +108,11 @@ def _lattice_points(lo, counts, dx, start, stop):
 class FluidBlock(Builder):
     """Fluid filling the box [lo, hi], at rest or with a uniform velocity; optionally hydrostatic."""
 
-    def __init__(self, spec, dx, physics):
+    def __init__(self, spec, dx, physics, materials):
         self.lo, self.hi, self.dx = np.array(spec["lo"]), np.array(spec["hi"]), dx
+        self.material = materials.code(spec["material"])
+        self.eos = materials.eos(self.material, physics["eos"])  # physics.eos with the material's rho0, c0
+        self.overburden = 0.0  # hydrostatic: the pressure of the layers resting on the block (make_builders)
         self.wave = spec.get("surface_wave")
         top = self.hi.copy()
         if self.wave:  # the lattice reaches the highest crest; points above the surface are dropped
@@ -158,7 +162,7 @@ class FluidBlock(Builder):
     def points(self, start, stop):
         x = _lattice(self.lo, self.counts, self.dx, start, stop,
                      keep=(lambda x: x[:, -1] < self._surface(x)) if self.wave else None)
-        eos = self.physics["eos"]
+        eos = self.eos
         p = np.zeros(len(x))
         if self.hydrostatic:
             g = np.asarray(self.physics["gravity"])
@@ -167,6 +171,8 @@ class FluidBlock(Builder):
             if self.wave:
                 surface[:, -1] = self._surface(x)
             p = eos["rho0"] * ((x - surface) * g).sum(axis=1)
+            if self.overburden:
+                p += self.overburden
         rho = density_for_pressure(p, eos)
         return {"x": x, "v": np.broadcast_to(self.v, x.shape).copy(), "rho": rho, "p": p + eos["background_pressure"]}
 
@@ -272,11 +278,12 @@ def make_builders(case: dict) -> list[Builder]:
     physics = case["physics"]
     k = get_kernel(physics["kernel"], case["dim"])
     layers = int(math.ceil(k.kappa * physics["h_factor"] - 1e-9))  # walls: WCSPH only
+    materials = material_table(case)
     out = []
     for spec in case["particles"]:
         t = spec["type"]
         if t == "fluid_block":
-            out.append(FluidBlock(spec, dx, physics))
+            out.append(FluidBlock(spec, dx, physics, materials))
         elif t == "walls":
             out.append(Walls(spec, dx, physics, layers))
         elif t == "taylor_green":
@@ -289,7 +296,30 @@ def make_builders(case: dict) -> list[Builder]:
             out.append(Noh(spec, dx, physics, case["domain"]))
         else:  # pragma: no cover - the schema admits only the types above
             raise AssertionError(t)
+    _stack_layers([b for b in out if isinstance(b, FluidBlock) and b.hydrostatic], physics["gravity"])
     return out
+
+
+def _stack_layers(blocks: list[FluidBlock], gravity) -> None:
+    """Hydrostatic blocks resting on one another (a two-layer tank): each starts under the weight
+    of the blocks above it, p = p_above + rho0 |g| depth, with gravity along -(last axis).
+
+    A block B lies on a block A when B's bottom is A's top (to a tenth of dx) and their
+    horizontal extents overlap; the weight of a whole stack is summed from the top down.
+    """
+    g = np.asarray(gravity, float)
+    if len(blocks) < 2 or np.any(g[:-1]) or g[-1] >= 0:
+        return
+    order = sorted(blocks, key=lambda b: -b.hi[-1])  # top layers first
+
+    def rests_on(upper, lower):
+        flush = abs(upper.lo[-1] - lower.hi[-1]) <= 0.1 * lower.dx
+        return flush and all(upper.lo[d] < lower.hi[d] and lower.lo[d] < upper.hi[d] for d in range(len(g) - 1))
+
+    for k, lower in enumerate(order):
+        above = [u for u in order[:k] if rests_on(u, lower)]
+        if above:  # the stack resting on this block: the heaviest column of it
+            lower.overburden = max(u.overburden + u.eos["rho0"] * -g[-1] * (u.hi[-1] - u.lo[-1]) for u in above)
 
 
 class ShockTube(Builder):

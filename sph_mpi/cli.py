@@ -83,7 +83,8 @@ def run_main(argv) -> int:
         raise CaseError(f"--steps must be >= 0, not {args.steps}")
 
     from .case import load_case
-    from .driver import Simulation, output_fields
+    from .driver import Simulation
+    from .run_folder import output_fields
     from .scheme import build_scheme
 
     case = load_case(args.case, args.set)

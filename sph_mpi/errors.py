@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import sys
 import traceback
+from pathlib import Path
 
 EXIT_ERROR, EXIT_CASE, EXIT_UNSTABLE = 1, 2, 3
 
@@ -26,11 +27,9 @@ def unwritable(path, exc: OSError) -> CaseError:
     return CaseError(f"--output: cannot write to {path}: {exc.strerror or exc}")
 
 
-def make_output_folder(path) -> "Path":
+def make_output_folder(path) -> Path:
     """``path`` as a folder that exists (parents made); a folder that cannot be made (a file in
     the way, no permission, a read-only file system) is a CaseError naming it."""
-    from pathlib import Path
-
     path = Path(path)
     try:
         path.mkdir(parents=True, exist_ok=True)

@@ -18,42 +18,69 @@ import numpy as np
 FLUID, WALL = 0, 1
 
 
+SCALAR, VECTOR, TENSOR = "scalar", "vector", "tensor"
+
+
+def tensor_components(dim: int) -> int:
+    """A symmetric d x d tensor stores its upper triangle, row by row: d (d + 1) / 2 values."""
+    return dim * (dim + 1) // 2
+
+
+def tensor_labels(dim: int) -> list[str]:
+    """The stored components in order: xx; xx, xy, yy; xx, xy, xz, yy, yz, zz (XDMF's Tensor6 order)."""
+    ax = "xyz"[:dim]
+    return [ax[a] + ax[b] for a in range(dim) for b in range(a, dim)]
+
+
+def tensor_index(dim: int, a: int, b: int) -> int:
+    """Where component (a, b) = (b, a) of a symmetric tensor is stored."""
+    a, b = min(a, b), max(a, b)
+    return a * dim - a * (a - 1) // 2 + (b - a)
+
+
 @dataclass(frozen=True)
 class Field:
     name: str        # name in the code and in stage declarations
     dataset: str     # name in snapshot files
     dtype: str
-    vector: bool     # dim components if True, else one
+    shape: str       # SCALAR (one value), VECTOR (dim) or TENSOR (symmetric, tensor_components(dim))
     unit: str
     doc: str
 
+    def components(self, dim: int) -> int:
+        """Values per row (0 for a scalar, stored as a 1-D array)."""
+        return {SCALAR: 0, VECTOR: dim, TENSOR: tensor_components(dim)}[self.shape]
+
 
 _REGISTRY = [
-    Field("id", "id", "i8", False, "1", "global particle id, assigned once at creation"),
-    Field("kind", "kind", "i1", False, "1", "0 fluid, 1 wall (dummy particle)"),
-    Field("x", "position", "f8", True, "m", "position"),
-    Field("v", "velocity", "f8", True, "m/s", "velocity"),
-    Field("m", "mass", "f8", False, "kg", "mass (per unit length^(3-d) below 3D)"),
-    Field("rho", "density", "f8", False, "kg/m^d", "density"),
-    Field("rhon", "number_density", "f8", False, "kg/m^d", "m_i sum_j W_ij: the density of the particle arrangement"),
-    Field("p", "pressure", "f8", False, "Pa", "pressure"),
-    Field("a", "acceleration", "f8", True, "m/s^2", "acceleration dv/dt"),
-    Field("drho", "density_rate", "f8", False, "kg/m^d/s", "continuity equation d rho / dt"),
-    Field("vw", "wall_velocity", "f8", True, "m/s", "wall velocity seen by the viscous terms (Adami 2012)"),
-    Field("vt", "transport_velocity", "f8", True, "m/s", "transport velocity (Adami 2013)"),
-    Field("at", "transport_acceleration", "f8", True, "m/s^2", "background-pressure acceleration (Adami 2013)"),
-    Field("u", "internal_energy", "f8", False, "J/kg", "specific internal energy"),
-    Field("vp", "predicted_velocity", "f8", True, "m/s", "v predicted to the force evaluation's time"),
-    Field("up", "predicted_internal_energy", "f8", False, "J/kg", "u predicted to the force evaluation's time"),
-    Field("du", "internal_energy_rate", "f8", False, "J/kg/s", "du/dt"),
-    Field("h", "smoothing_length", "f8", False, "m", "smoothing length"),
-    Field("omega", "grad_h_term", "f8", False, "1", "grad-h correction Omega (Springel & Hernquist 2002)"),
-    Field("cs", "sound_speed", "f8", False, "m/s", "local sound speed"),
-    Field("alpha", "viscosity_alpha", "f8", False, "1", "artificial viscosity coefficient (switch)"),
-    Field("divv", "velocity_divergence", "f8", False, "1/s", "velocity divergence"),
-    Field("curlv", "velocity_curl", "f8", False, "1/s", "velocity curl magnitude"),
-    Field("vsig", "signal_velocity", "f8", False, "m/s", "largest signal velocity among neighbours"),
-    Field("vs", "shifting_velocity", "f8", True, "m/s", "particle shifting velocity, applied at the next drift"),
+    Field("id", "id", "i8", SCALAR, "1", "global particle id, assigned once at creation"),
+    Field("kind", "kind", "i1", SCALAR, "1", "0 fluid, 1 wall (dummy particle)"),
+    Field("material", "material", "i1", SCALAR, "1", "material code: 0 physics.eos's liquid, then materials: in order"),
+    Field("x", "position", "f8", VECTOR, "m", "position"),
+    Field("v", "velocity", "f8", VECTOR, "m/s", "velocity"),
+    Field("m", "mass", "f8", SCALAR, "kg", "mass (per unit length^(3-d) below 3D)"),
+    Field("rho", "density", "f8", SCALAR, "kg/m^d", "density"),
+    Field("rhon", "number_density", "f8", SCALAR, "kg/m^d", "m_i sum_j W_ij: the density of the particle arrangement"),
+    Field("p", "pressure", "f8", SCALAR, "Pa", "pressure"),
+    Field("a", "acceleration", "f8", VECTOR, "m/s^2", "acceleration dv/dt"),
+    Field("drho", "density_rate", "f8", SCALAR, "kg/m^d/s", "continuity equation d rho / dt"),
+    Field("vw", "wall_velocity", "f8", VECTOR, "m/s", "wall velocity seen by the viscous terms (Adami 2012)"),
+    Field("vt", "transport_velocity", "f8", VECTOR, "m/s", "transport velocity (Adami 2013)"),
+    Field("at", "transport_acceleration", "f8", VECTOR, "m/s^2", "background-pressure acceleration (Adami 2013)"),
+    Field("u", "internal_energy", "f8", SCALAR, "J/kg", "specific internal energy"),
+    Field("vp", "predicted_velocity", "f8", VECTOR, "m/s", "v predicted to the force evaluation's time"),
+    Field("up", "predicted_internal_energy", "f8", SCALAR, "J/kg", "u predicted to the force evaluation's time"),
+    Field("du", "internal_energy_rate", "f8", SCALAR, "J/kg/s", "du/dt"),
+    Field("h", "smoothing_length", "f8", SCALAR, "m", "smoothing length"),
+    Field("omega", "grad_h_term", "f8", SCALAR, "1", "grad-h correction Omega (Springel & Hernquist 2002)"),
+    Field("cs", "sound_speed", "f8", SCALAR, "m/s", "local sound speed"),
+    Field("alpha", "viscosity_alpha", "f8", SCALAR, "1", "artificial viscosity coefficient (switch)"),
+    Field("divv", "velocity_divergence", "f8", SCALAR, "1/s", "velocity divergence"),
+    Field("curlv", "velocity_curl", "f8", SCALAR, "1/s", "velocity curl magnitude"),
+    Field("vsig", "signal_velocity", "f8", SCALAR, "m/s", "largest signal velocity among neighbours"),
+    Field("vs", "shifting_velocity", "f8", VECTOR, "m/s", "particle shifting velocity, applied at the next drift"),
+    Field("strain_rate", "strain_rate", "f8", TENSOR, "1/s",
+          "D = (grad v + grad v^T) / 2, the symmetric velocity gradient (tensor_labels order)"),
 ]
 FIELDS: dict[str, Field] = {f.name: f for f in _REGISTRY}
 
@@ -67,7 +94,7 @@ def field(name: str) -> Field:
 
 def row_bytes(dim: int, names) -> int:
     """Bytes one particle takes in the fields ``names`` (each counted once)."""
-    return sum(np.dtype(FIELDS[n].dtype).itemsize * (dim if FIELDS[n].vector else 1) for n in dict.fromkeys(names))
+    return sum(np.dtype(FIELDS[n].dtype).itemsize * max(FIELDS[n].components(dim), 1) for n in dict.fromkeys(names))
 
 
 class ParticleState:
@@ -86,7 +113,8 @@ class ParticleState:
         self._allocate(16)
 
     def _shape(self, name, rows):
-        return (rows, self.dim) if FIELDS[name].vector else (rows,)
+        k = FIELDS[name].components(self.dim)
+        return (rows, k) if k else (rows,)
 
     def _allocate(self, cap: int) -> None:
         self._views = {}

@@ -25,6 +25,8 @@ def initial_rows(comm, scheme, case) -> tuple[dict[str, np.ndarray], dict[str, i
         total = comm.allreduce(n) if comm.size > 1 else n
         pts["id"] = id_base + offset + np.arange(n, dtype=np.int64)
         pts["kind"] = np.full(n, b.kind, np.int8)
+        if "material" in sch.conserved:  # walls and gases: code 0
+            pts["material"] = np.full(n, getattr(b, "material", 0), np.int8)
         parts.append(pts)
         id_base += total
         counts["wall" if b.kind == WALL else "fluid"] += total
@@ -37,6 +39,8 @@ def initial_rows(comm, scheme, case) -> tuple[dict[str, np.ndarray], dict[str, i
     # equal-mass gas states give their masses; lattices of spacing dx have m = rho dx^d
     m = cat("m") if all("m" in p for p in parts) else rho * sch.dx**dim
     rows = {"id": cat("id"), "kind": cat("kind"), "x": cat("x"), "v": cat("v"), "m": m}
+    if "material" in sch.conserved:
+        rows["material"] = cat("material")
     if "rho" in sch.conserved:  # integrated (continuity); under summation it is recomputed
         rows["rho"] = rho
     if sch.variable_h:  # gas: u from the EOS, and a first h from the lattice density
@@ -44,5 +48,6 @@ def initial_rows(comm, scheme, case) -> tuple[dict[str, np.ndarray], dict[str, i
         rows["h"] = case["physics"]["gas"]["eta"] * (m / rho) ** (1.0 / dim)
     for f in sch.conserved:  # rates (a, drho, ...) are zero until the first evaluation at t = 0
         if f not in rows:
-            rows[f] = np.zeros((len(rho), dim) if FIELDS[f].vector else len(rho), dtype=FIELDS[f].dtype)
+            k = FIELDS[f].components(dim)
+            rows[f] = np.zeros((len(rho), k) if k else len(rho), dtype=FIELDS[f].dtype)
     return rows, counts

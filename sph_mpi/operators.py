@@ -218,11 +218,15 @@ def interpolate(kernel, nl, x, m, rho, a, h, n=None):
 
 
 def correction_matrices(kernel, nl, x, m, rho, h):
-    """Inverse of L_i = - sum_j V_j r_ij (x) grad_i W_ij, shape (n, d, d)."""
+    """Inverse of L_i = - sum_j V_j r_ij (x) grad_i W_ij, shape (n, d, d). A row whose
+    neighbours do not span d dimensions (|det L| < 1e-6: none, or a line of them) gets the
+    identity, no correction, instead of an inverse that does not exist."""
     n = nl.n_owned
     (x, m, rho), k = _args(kernel, nl, x, m, rho, h)
     out = np.empty((n, kernel.dim, kernel.dim))
     _correction_matrix(x, m, rho, *k, out)
+    singular = np.abs(np.linalg.det(out)) < 1e-6
+    out[singular] = np.eye(kernel.dim)
     return np.linalg.inv(out)
 
 

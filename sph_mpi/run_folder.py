@@ -1,16 +1,19 @@
 """A run's output folder: its claim, case.yaml, the snapshots and their XDMF series, rotated
-checkpoints and summary.json. Knows files and a communicator, not the physics."""
+checkpoints and summary.json; when to write them, and which fields. Knows files and a
+communicator, not the physics."""
 
 from __future__ import annotations
 
 import json
+import math
 import os
 import re
 from pathlib import Path
 
-from .case import dump_case
+from .case import check_restart_compatible, dump_case, parse_yaml, validate
 from .errors import CaseError, make_output_folder, unwritable
-from .io import read_snapshot, write_snapshot
+from .fields import FIELDS, WALL
+from .io import SnapshotError, read_snapshot, write_snapshot
 from .io.xdmf import SnapshotEntry, write_xdmf
 
 
@@ -104,3 +107,68 @@ class RunFolder:
     def write_summary(self, summary: dict) -> None:
         if self.comm.rank == 0:
             (self.path / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+
+
+class OutputSchedule:
+    """When a run writes: a snapshot every ``output.every`` seconds of simulated time (or every
+    ``output.every_steps`` steps) from ``output.start`` on, and a checkpoint every
+    ``output.checkpoint_every`` steps."""
+
+    def __init__(self, output: dict, t: float):
+        self.out = output
+        self.next_time = self._after(t)
+
+    def _after(self, t: float) -> float:
+        every = self.out["every"]
+        if every is None:
+            return math.inf
+        t = max(t, self.out["start"] - every)  # the first one due at (or just after) output.start
+        return (math.floor(t / every * (1 + 1e-12)) + 1) * every
+
+    def due(self, step: int, t: float) -> tuple[bool, bool]:
+        """(write a snapshot, write a checkpoint) after the step that ended at ``t``."""
+        out, snapshot = self.out, False
+        if out["every_steps"] is not None:
+            snapshot = step % out["every_steps"] == 0 and t >= out["start"] * (1 - 1e-12)
+        elif out["every"] is not None and t >= self.next_time * (1 - 1e-12):
+            snapshot = True
+            self.next_time = self._after(t)
+        return snapshot, bool(out["checkpoint_every"] and step % out["checkpoint_every"] == 0)
+
+
+def output_fields(case: dict, scheme) -> list[str]:
+    """The fields a run writes into its snapshots (``output.fields``, or the scene's default);
+    the ids and positions always."""
+    asked = case["output"]["fields"]
+    if asked is None:
+        return scheme.output_fields
+    by_dataset = {FIELDS[f].dataset: f for f in scheme.fields}
+    out = []
+    for name in asked:
+        f = by_dataset.get(name, name if name in scheme.fields else None)
+        if f is None:
+            raise CaseError(f"output.fields: this scene has no field {name!r} "
+                            f"(it has {', '.join(FIELDS[f].dataset for f in scheme.fields)})")
+        out.append(f)
+    return list(dict.fromkeys(["id", "x"] + out))  # every snapshot can be read, placed and plotted
+
+
+def read_checkpoint(path, comm, conserved: list[str], case: dict) -> tuple[dict, dict, dict]:
+    """This rank's balanced slab of a checkpoint's conserved fields, its attributes and the
+    run's fluid and wall counts (collective); a snapshot, a checkpoint of another case or one
+    lacking a field is refused."""
+    try:
+        snap = read_snapshot(path, comm=comm)
+    except SnapshotError as exc:
+        raise CaseError(f"--restart: {exc}") from None
+    if not snap.attrs.get("checkpoint"):
+        raise CaseError(f"--restart: {path} is a snapshot, not a checkpoint (use checkpoint_*.h5)")
+    check_restart_compatible(validate(parse_yaml(snap.attrs["case"], str(path))), case)
+    by_dataset = {FIELDS[f].dataset: f for f in conserved}
+    rows = {by_dataset[k]: v for k, v in snap.fields.items() if k in by_dataset}
+    missing = set(conserved) - set(rows)
+    if missing:
+        raise CaseError(f"--restart: {path} lacks {', '.join(FIELDS[f].dataset for f in sorted(missing))}")
+    walls = int((rows["kind"] == WALL).sum())
+    walls_all = comm.allreduce(walls) if comm.size > 1 else walls
+    return rows, snap.attrs, {"fluid": snap.total - walls_all, "wall": walls_all}

@@ -60,7 +60,7 @@ def describe(case: dict, scheme) -> list[str]:
     lines.append("fields (conserved = migrated and checkpointed):")
     for f in scheme.fields:
         role = "conserved" if f in scheme.conserved else "derived"
-        lines.append(f"  {f:6s} {FIELDS[f].dataset:22s} {FIELDS[f].unit:10s} {role}")
+        lines.append(f"  {f:8s} {FIELDS[f].dataset:25s} {FIELDS[f].unit:10s} {role}")
     t = case["time"]
     dt = f"fixed dt {t['dt']:g} s" if t["dt"] else f"adaptive dt, CFL {t['cfl']:g}"
     lines.append(f"time: to t = {t['end']:g} s, {dt}")

@@ -25,6 +25,7 @@ import numpy as np
 from numba import njit
 
 from .fields import FLUID
+from .materials import material_table
 from .specialise import by_dimension
 
 # Causes by severity: the most severe one found anywhere is reported.
@@ -126,10 +127,11 @@ class Watchdog:
 
     def __init__(self, case, scheme, domain):
         w = case["watchdog"]
-        rho0 = case["physics"]["eos"]["rho0"]
-        # bounds relative to a liquid's rest density; a gas is compressed many times by design
+        rho0 = material_table(case).rho0
+        # bounds relative to a liquid's rest density (several liquids: below the lightest's lower
+        # bound, above the heaviest's upper one); a gas is compressed many times by design
         b = w["density_bounds"] if case["physics"]["scheme"] == "wcsph" else None
-        self.rho_lo, self.rho_hi = (-np.inf, np.inf) if b is None else (b[0] * rho0, b[1] * rho0)
+        self.rho_lo, self.rho_hi = (-np.inf, np.inf) if b is None else (b[0] * rho0.min(), b[1] * rho0.max())
         self.dom_lo = np.where(domain.periodic, -np.inf, domain.lo)
         self.dom_hi = np.where(domain.periodic, np.inf, domain.hi)
         walls = [bld for bld in scheme.builders if hasattr(bld, "outer_lo")]

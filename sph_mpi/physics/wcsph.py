@@ -59,10 +59,11 @@ def density_summation(x, m, kind, half, code, dim, sigma, h, n, rho):
 
 
 @njit(inline="always")
-def _continuity_pair(x, v, m, vol, rho, kind, i, j, code, dim, fac_h, inv_h, eta2, dch, hydro, gravity, with_w):
+def _continuity_pair(x, v, m, vol, rho, kind, mat, i, j, code, dim, fac_h, inv_h, eta2, dch_t, hydro_t, gravity,
+                     with_w):
     """One pair's d rho/dt terms for i and for j (zero for a row that is not fluid), and, with
     ``with_w``, W_ij / sigma_d h^-d (else 0: a kernel evaluation per pair saved). ``vol`` is
-    m / rho per row."""
+    m / rho per row; ``mat`` the material codes (empty: one material, code 0)."""
     r2 = 0.0
     vr = 0.0
     gr = 0.0  # g . (r_j - r_i)
@@ -78,9 +79,22 @@ def _continuity_pair(x, v, m, vol, rho, kind, i, j, code, dim, fac_h, inv_h, eta
     vgw = vr * gw                             # v_ij . grad_i W_ij = v_ji . grad_j W_ji
     fi = kind[i] == FLUID
     fj = kind[j] == FLUID
-    ci = m[j] * vgw
-    cj = m[i] * vgw
-    if dch > 0.0 and fi and fj:
+    dch = dch_t[0]
+    hydro = hydro_t[0]
+    same = True
+    if mat.shape[0] > 0:
+        # several materials: rho_i V_j, not m_j (a heavier neighbour's mass is no larger volume:
+        # Colagrossi & Landrini 2003); diffusion within one material only, with its rho0 and c0
+        ci = rho[i] * vol[j] * vgw
+        cj = rho[j] * vol[i] * vgw
+        mi = mat[i]
+        same = mi == mat[j]
+        dch = dch_t[mi]
+        hydro = hydro_t[mi]
+    else:
+        ci = m[j] * vgw
+        cj = m[i] * vgw
+    if dch > 0.0 and fi and fj and same:
         # (rho_j - rho_i - rho^H_ji) (r_ji . grad_i W_ij) / (r^2 + eta^2): antisymmetric in i, j
         psi = 2.0 * dch * (rho[j] - rho[i] - hydro * gr) * (-r2 * gw) / (r2 + eta2)
         ci += psi * vol[j]
@@ -89,8 +103,8 @@ def _continuity_pair(x, v, m, vol, rho, kind, i, j, code, dim, fac_h, inv_h, eta
 
 
 @njit(inline="always")
-def _continuity(x, v, m, rho, kind, half, code, dim, sigma, h, n,
-                delta, c0, rho0, gravity, drho, with_number_density, rhon, vol):
+def _continuity(x, v, m, rho, kind, mat, half, code, dim, sigma, h, n,
+                delta, c0_t, rho0_t, gravity, drho, with_number_density, rhon, vol):
     """d rho_i / dt = sum_j m_j (v_i - v_j) . grad_i W_ij  [+ delta-SPH diffusion]  (fluid rows).
 
     With delta > 0, the density diffusion of Molteni & Colagrossi (2009) with the hydrostatic
@@ -100,35 +114,46 @@ def _continuity(x, v, m, rho, kind, half, code, dim, sigma, h, n,
     needs between j and i, so a fluid at rest under gravity is not diffused away from it. (For
     the Tait EOS the exact difference rho0 [(1 + rho0 g . r_ji / B)^(1/gamma) - 1] differs from
     this by about (gamma - 1) g r / (2 c0^2) of itself over a kernel's reach -- 1e-3 of rho^H,
-    1e-7 rho0, in the bundled dam break -- and would cost a pow per pair.)
+    1e-7 rho0, in the bundled dam break -- and would cost a pow per pair.) With several
+    materials (``mat``, codes into the tables ``c0_t`` and ``rho0_t``) each pair of one material
+    diffuses with that material's c0 and rho0, and a pair of two materials does not diffuse.
 
     With ``with_number_density`` the same pass also gives rhon_i = m_i sum_j W_ij (the
-    transport-velocity formulation's particle volumes), sparing a second walk of the neighbours.
+    transport-velocity formulation's particle volumes) of fluid rows, sparing a second walk of
+    the neighbours; a wall row gets its own rho (its dummy particle's volume m / rho).
 
     ``vol`` is scratch for V = m / rho of every row (a division per row, not two per pair); it
-    may be empty without the diffusion.
+    may be empty without the diffusion and with one material. With several materials the
+    continuity sum is rho_i sum_j V_j v_ij . grad_i W_ij (Colagrossi & Landrini 2003), a wall
+    row's V its lattice volume m / rho0.
     """
     order, pos, bounds, start, nbr = half
     fac_h = sigma / h ** (dim + 2)
     inv_h = 1.0 / h
     eta2 = 0.01 * h * h
-    dch = delta * h * c0
-    hydro = rho0 / (c0 * c0)
+    dch_t = np.empty(c0_t.shape[0])
+    hydro_t = np.empty(c0_t.shape[0])
+    for k in range(c0_t.shape[0]):
+        dch_t[k] = delta * h * c0_t[k]
+        hydro_t[k] = rho0_t[k] / (c0_t[k] * c0_t[k])
     w0 = shape(code, dim, 0.0)
+    multi = mat.shape[0] > 0
     for i in prange(order.shape[0]):
         drho[i] = 0.0
-        if dch > 0.0:
-            vol[i] = m[i] / rho[i]
+        if delta > 0.0 or multi:  # a wall's volume: its lattice cell m / rho0 (walls carry material 0's rho0)
+            vol[i] = m[i] / (rho[i] if kind[i] == FLUID or not multi else rho0_t[0])
         if with_number_density:
-            rhon[i] = w0 if kind[i] == FLUID else 0.0  # the particle's own W(0) first
+            # the particle's own W(0) first; a wall row's volume is its own density's (its lattice
+            # cell, the wall state's rho at the last evaluation): walls sum no number density
+            rhon[i] = w0 if kind[i] == FLUID else rho[i]
     for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
         b = bounds[t + 1]
         for q in range(bounds[t], b):
             i = order[q]
             for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
                 j = nbr[k]
-                ci, cj, w = _continuity_pair(x, v, m, vol, rho, kind, i, j, code, dim, fac_h, inv_h, eta2, dch,
-                                             hydro, gravity, with_number_density)
+                ci, cj, w = _continuity_pair(x, v, m, vol, rho, kind, mat, i, j, code, dim, fac_h, inv_h, eta2,
+                                             dch_t, hydro_t, gravity, with_number_density)
                 drho[j] += cj
                 if with_number_density and kind[j] == FLUID:
                     rhon[j] += w
@@ -142,8 +167,8 @@ def _continuity(x, v, m, rho, kind, half, code, dim, sigma, h, n,
             sw = rhon[i] if with_number_density else 0.0
             for k in range(start[q], start[q + 1]):
                 j = nbr[k]
-                ci, cj, w = _continuity_pair(x, v, m, vol, rho, kind, i, j, code, dim, fac_h, inv_h, eta2, dch,
-                                             hydro, gravity, with_number_density)
+                ci, cj, w = _continuity_pair(x, v, m, vol, rho, kind, mat, i, j, code, dim, fac_h, inv_h, eta2,
+                                             dch_t, hydro_t, gravity, with_number_density)
                 s += ci
                 sw += w
                 if k < split:  # a partner in the next slab got its terms in phase 1
@@ -161,18 +186,21 @@ def _continuity(x, v, m, rho, kind, half, code, dim, sigma, h, n,
 
 
 @njit(cache=True, parallel=True)
-def equation_of_state(rho, kind, n, eos, rho0, c0, gamma, p_background, p):
+def equation_of_state(rho, kind, mat, n, eos, rho0_t, c0_t, gamma, p_background, p):
     """Pressure of fluid rows: linear p = c0^2 (rho - rho0) (the course notes), or
-    Tait p = B ((rho / rho0)^gamma - 1) with B = rho0 c0^2 / gamma; plus a background pressure."""
-    c2 = c0 * c0
-    B = rho0 * c2 / gamma
+    Tait p = B ((rho / rho0)^gamma - 1) with B = rho0 c0^2 / gamma; plus a background pressure.
+    rho0 and c0 are the row's material's (``mat`` codes into the tables; empty: code 0)."""
     seven = gamma == 7.0  # water's exponent: x^7 by three multiplications instead of a pow
     for i in prange(n):
         if kind[i] != FLUID:
             continue
+        k = mat[i] if mat.shape[0] > 0 else 0
+        rho0 = rho0_t[k]
+        c2 = c0_t[k] * c0_t[k]
         if eos == EOS_LINEAR:
             p[i] = c2 * (rho[i] - rho0) + p_background
         else:
+            B = rho0 * c2 / gamma
             r = rho[i] / rho0
             if seven:
                 r2 = r * r
@@ -222,8 +250,17 @@ def _add_wall_terms(rho, p, vw, w, dim, sw, sp, s0, s1, s2):
 
 
 @njit(inline="always")
-def _wall_state(x, v, rho, p, kind, half, code, dim, sigma, h, n, gravity,
-                eos, rho0, c0, gamma, p_background, no_slip, vw):
+def _add_wall_reference(ref, mat, rho0_t, c0_t, w, f, sw):
+    """Several materials: the wall row w's kernel-weighted sums of its fluid neighbours' rho0 and c0^2."""
+    if mat.shape[0] > 0:
+        k = mat[f]
+        ref[w, 0] += sw * rho0_t[k]
+        ref[w, 1] += sw * c0_t[k] * c0_t[k]
+
+
+@njit(inline="always")
+def _wall_state(x, v, rho, p, kind, mat, half, code, dim, sigma, h, n, gravity,
+                eos, rho0_t, c0_t, gamma, p_background, no_slip, vw, ref):
     """Pressure, density and viscous velocity of wall rows (Adami, Hu & Adams 2012, eq. 27-28).
 
         p_w = (sum_f p_f W_wf + g . sum_f rho_f r_wf W_wf) / sum_f W_wf     (static walls)
@@ -231,16 +268,23 @@ def _wall_state(x, v, rho, p, kind, half, code, dim, sigma, h, n, gravity,
         v_w = 2 v_wall - sum_f v_f W_wf / sum_f W_wf   (no-slip), or v_wall (free-slip)
 
     A wall particle with no fluid neighbour gets p_background and rho0. The sums are gathered in
-    the wall rows' own rho, p and vw, then turned into the values.
+    the wall rows' own rho, p and vw, then turned into the values. With several materials
+    (``mat`` not empty) the EOS inverted is the one of rho0_w = sum_f rho0_f W_wf / sum_f W_wf
+    and c0_w^2 likewise: the material of the layer the wall faces (a blend where two meet),
+    summed in ``ref`` (2 columns per row); with one, material 0's.
     """
     order, pos, bounds, start, nbr = half
     inv_h = 1.0 / h
+    multi = mat.shape[0] > 0
     for i in prange(order.shape[0]):
         if kind[i] == WALL:
             rho[i] = 0.0
             p[i] = 0.0
             for d in range(dim):
                 vw[i, d] = 0.0
+            if multi:
+                ref[i, 0] = 0.0
+                ref[i, 1] = 0.0
     for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab's wall rows
         b = bounds[t + 1]
         for q in range(bounds[t], b):
@@ -252,6 +296,7 @@ def _wall_state(x, v, rho, p, kind, half, code, dim, sigma, h, n, gravity,
                 if kind[j] == WALL:
                     sw, sp, s0, s1, s2 = _wall_pair(x, v, rho, p, j, i, code, dim, inv_h, gravity)
                     _add_wall_terms(rho, p, vw, j, dim, sw, sp, s0, s1, s2)
+                    _add_wall_reference(ref, mat, rho0_t, c0_t, j, i, sw)
     for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
         b = bounds[t + 1]
         for q in range(bounds[t], b):
@@ -271,6 +316,7 @@ def _wall_state(x, v, rho, p, kind, half, code, dim, sigma, h, n, gravity,
                         a0 += s0
                         a1 += s1
                         a2 += s2
+                        _add_wall_reference(ref, mat, rho0_t, c0_t, i, j, sw)
                 rho[i] = aw
                 p[i] = ap
                 vw[i, 0] = a0
@@ -284,6 +330,7 @@ def _wall_state(x, v, rho, p, kind, half, code, dim, sigma, h, n, gravity,
                     if kind[j] == WALL:
                         sw, sp, s0, s1, s2 = _wall_pair(x, v, rho, p, j, i, code, dim, inv_h, gravity)
                         _add_wall_terms(rho, p, vw, j, dim, sw, sp, s0, s1, s2)
+                        _add_wall_reference(ref, mat, rho0_t, c0_t, j, i, sw)
     for i in prange(n):
         if kind[i] != WALL:
             continue
@@ -291,12 +338,15 @@ def _wall_state(x, v, rho, p, kind, half, code, dim, sigma, h, n, gravity,
         if sw > 0.0:
             pw = p[i] / sw
             p[i] = pw
-            rho[i] = density_from_pressure(eos, pw, rho0, c0, gamma, p_background)
+            if multi:
+                rho[i] = density_from_pressure(eos, pw, ref[i, 0] / sw, np.sqrt(ref[i, 1] / sw), gamma, p_background)
+            else:
+                rho[i] = density_from_pressure(eos, pw, rho0_t[0], c0_t[0], gamma, p_background)
             for d in range(dim):
                 vw[i, d] = 2.0 * v[i, d] - vw[i, d] / sw if no_slip else v[i, d]
         else:
             p[i] = p_background
-            rho[i] = rho0
+            rho[i] = rho0_t[0]
             for d in range(dim):
                 vw[i, d] = v[i, d]
 
@@ -313,9 +363,17 @@ def pressure_over_density2(rho, p, n, out_prho2, out_irho):
         out_prho2[i] = p[i] * ir * ir
 
 
+@njit(cache=True, parallel=True)
+def volume_mass(m, rho, kind, rho0_wall, n, out):
+    """rho V per row: m for a fluid row, rho_w m / rho0 for a wall row (its lattice cell's volume
+    m / rho0 at its extrapolated density): the mass a multiphase momentum sum weighs it by."""
+    for i in prange(n):
+        out[i] = m[i] if kind[i] == FLUID else rho[i] * (m[i] / rho0_wall)
+
+
 @njit(inline="always")
-def _momentum_pair(x, v, vw, m, rho, prho2, irho, kind, i, j, code, dim, fac_h, inv_h, eta2, h,
-                   alpha, beta, c0, nu, wall_viscous):
+def _momentum_pair(x, v, vw, m, rho, p, prho2, irho, kind, i, j, code, dim, fac_h, inv_h, eta2, h,
+                   alpha, beta, c0, nu, wall_viscous, multiphase):
     """One pair's accelerations of i and of j (zero for a row that is not fluid).
 
     A pair costs one square root and at most one division: 1 / ((r^2 + eta^2)(rho_i + rho_j))
@@ -325,7 +383,14 @@ def _momentum_pair(x, v, vw, m, rho, prho2, irho, kind, i, j, code, dim, fac_h, 
     fj = kind[j] == FLUID
     # grad_i W_ij = gw r_ij; zero for two particles at one point (every term below carries gw)
     gw = fac_h * slope_over_q(code, dim, np.sqrt(r2) * inv_h) if r2 > 0.0 else 0.0
-    pij = prho2[i] + prho2[j]
+    if multiphase:
+        # Hu & Adams (2006): (V_i^2 + V_j^2) p~_ij / (m_i m_j), p~_ij = (rho_j p_i + rho_i p_j) / (rho_i + rho_j):
+        # a uniform pressure pushes by the volumes, not by the neighbours' unequal masses
+        vi = m[i] * irho[i]
+        vj = m[j] * irho[j]
+        pij = (rho[j] * p[i] + rho[i] * p[j]) / (rho[i] + rho[j]) * (vi * vi + vj * vj) / (m[i] * m[j])
+    else:
+        pij = prho2[i] + prho2[j]
     visc = 0.0
     w0 = 0.0  # v_ij, with the wall velocity for a wall row
     w1 = 0.0
@@ -361,8 +426,8 @@ def _momentum_pair(x, v, vw, m, rho, prho2, irho, kind, i, j, code, dim, fac_h, 
 
 
 @njit(inline="always")
-def _momentum(x, v, vw, m, rho, prho2, irho, kind, half, code, dim, sigma, h, n,
-              alpha, beta, c0, nu, wall_viscous, gravity, a):
+def _momentum(x, v, vw, m, rho, p, prho2, irho, kind, half, code, dim, sigma, h, n,
+              alpha, beta, c0, nu, wall_viscous, multiphase, gravity, a):
     """dv_i/dt for fluid rows (the course notes' symmetric pressure force, plus viscosity):
 
         - sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2 + Pi_ij) grad_i W_ij              pressure
@@ -376,6 +441,11 @@ def _momentum(x, v, vw, m, rho, prho2, irho, kind, half, code, dim, sigma, h, n,
     free-slip, Adami 2012). ``prho2`` = p / rho^2 and ``irho`` = 1 / rho per row
     (:func:`pressure_over_density2`). Every term is antisymmetric in i and j: momentum is
     conserved to round-off.
+
+    ``multiphase`` (several materials): the pressure term is that of Hu & Adams (2006),
+    (1 / m_i) (V_i^2 + V_j^2) p~_ij with p~_ij = (rho_j p_i + rho_i p_j) / (rho_i + rho_j), and
+    ``m`` holds rho V per row (:func:`volume_mass`), a wall row's V being its lattice cell;
+    ``p`` is read only then.
     """
     order, pos, bounds, start, nbr = half
     fac_h = sigma / h ** (dim + 2)
@@ -390,8 +460,9 @@ def _momentum(x, v, vw, m, rho, prho2, irho, kind, half, code, dim, sigma, h, n,
             i = order[q]
             for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
                 j = nbr[k]
-                _, _, _, c0j, c1j, c2j = _momentum_pair(x, v, vw, m, rho, prho2, irho, kind, i, j, code, dim, fac_h,
-                                                        inv_h, eta2, h, alpha, beta, c0, nu, wall_viscous)
+                _, _, _, c0j, c1j, c2j = _momentum_pair(x, v, vw, m, rho, p, prho2, irho, kind, i, j, code, dim,
+                                                        fac_h, inv_h, eta2, h, alpha, beta, c0, nu, wall_viscous,
+                                                        multiphase)
                 add_vector(a, j, dim, c0j, c1j, c2j)
     for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
         b = bounds[t + 1]
@@ -404,8 +475,9 @@ def _momentum(x, v, vw, m, rho, prho2, irho, kind, half, code, dim, sigma, h, n,
             a2 = a[i, 2] if dim > 2 else 0.0
             for k in range(start[q], start[q + 1]):
                 j = nbr[k]
-                c0i, c1i, c2i, c0j, c1j, c2j = _momentum_pair(x, v, vw, m, rho, prho2, irho, kind, i, j, code, dim,
-                                                              fac_h, inv_h, eta2, h, alpha, beta, c0, nu, wall_viscous)
+                c0i, c1i, c2i, c0j, c1j, c2j = _momentum_pair(x, v, vw, m, rho, p, prho2, irho, kind, i, j, code, dim,
+                                                              fac_h, inv_h, eta2, h, alpha, beta, c0, nu, wall_viscous,
+                                                              multiphase)
                 a0 += c0i
                 a1 += c1i
                 a2 += c2i
@@ -424,31 +496,31 @@ def _momentum(x, v, vw, m, rho, prho2, irho, kind, half, code, dim, sigma, h, n,
 
 def _momentum_variant(dim):
     @njit(cache=True, parallel=True)
-    def momentum_d(x, v, vw, m, rho, prho2, irho, kind, half, code, sigma, h, n, alpha, beta, c0, nu,
-                   wall_viscous, gravity, a):
-        _momentum(x, v, vw, m, rho, prho2, irho, kind, half, code, dim, sigma, h, n, alpha, beta, c0, nu,
-                  wall_viscous, gravity, a)
+    def momentum_d(x, v, vw, m, rho, p, prho2, irho, kind, half, code, sigma, h, n, alpha, beta, c0, nu,
+                   wall_viscous, multiphase, gravity, a):
+        _momentum(x, v, vw, m, rho, p, prho2, irho, kind, half, code, dim, sigma, h, n, alpha, beta, c0, nu,
+                  wall_viscous, multiphase, gravity, a)
     return momentum_d
 
 
 def _continuity_variant(dim):
     @njit(cache=True, parallel=True)
-    def continuity_d(x, v, m, rho, kind, half, code, sigma, h, n, delta, c0, rho0, gravity, drho,
+    def continuity_d(x, v, m, rho, kind, mat, half, code, sigma, h, n, delta, c0_t, rho0_t, gravity, drho,
                      with_number_density, rhon, vol):
-        _continuity(x, v, m, rho, kind, half, code, dim, sigma, h, n, delta, c0, rho0, gravity, drho,
+        _continuity(x, v, m, rho, kind, mat, half, code, dim, sigma, h, n, delta, c0_t, rho0_t, gravity, drho,
                     with_number_density, rhon, vol)
     return continuity_d
 
 
 def _wall_state_variant(dim):
     @njit(cache=True, parallel=True)
-    def wall_state_d(x, v, rho, p, kind, half, code, sigma, h, n, gravity, eos, rho0, c0, gamma, p_background,
-                     no_slip, vw):
-        _wall_state(x, v, rho, p, kind, half, code, dim, sigma, h, n, gravity, eos, rho0, c0, gamma,
-                    p_background, no_slip, vw)
+    def wall_state_d(x, v, rho, p, kind, mat, half, code, sigma, h, n, gravity, eos, rho0_t, c0_t, gamma,
+                     p_background, no_slip, vw, ref):
+        _wall_state(x, v, rho, p, kind, mat, half, code, dim, sigma, h, n, gravity, eos, rho0_t, c0_t, gamma,
+                    p_background, no_slip, vw, ref)
     return wall_state_d
 
 
-momentum = by_dimension(_momentum, _momentum_variant, 10)
-continuity = by_dimension(_continuity, _continuity_variant, 7)
-wall_state = by_dimension(_wall_state, _wall_state_variant, 7)
+momentum = by_dimension(_momentum, _momentum_variant, 11)
+continuity = by_dimension(_continuity, _continuity_variant, 8)
+wall_state = by_dimension(_wall_state, _wall_state_variant, 8)

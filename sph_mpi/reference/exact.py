@@ -44,3 +44,12 @@ def couette_velocity(y: np.ndarray, t: float, V0: float, L: float, nu: float, te
 def hydrostatic_pressure(y: np.ndarray, rho0: float, g: float, H: float) -> np.ndarray:
     """p = rho0 g (H - y)."""
     return rho0 * g * (H - y)
+
+
+def layered_hydrostatic_pressure(y: np.ndarray, layers, g: float) -> np.ndarray:
+    """p(y) = sum over the layers (lo, hi, rho0) above y of rho0 g (hi - max(y, lo)): each layer
+    weighs on everything below it (a stack of liquids at rest, the top one's surface free)."""
+    p = np.zeros_like(y, dtype=float)
+    for lo, hi, rho0 in layers:
+        p += rho0 * g * np.clip(hi - np.maximum(y, lo), 0.0, None)
+    return p

@@ -32,20 +32,82 @@ def _fluid_block(case):
     raise ValueError("the case has no fluid_block")
 
 
+def _settled(case, run_dir):
+    """The last snapshot's fluid rows, by id, with pressure and height averaged over the snapshots
+    of the last ``reference.average_over`` seconds: a weakly compressible liquid at rest keeps
+    ringing acoustically (here ~2 % of the bottom pressure, period 4 H / c0), and one snapshot
+    samples that ringing at a phase of its own. Returns (last snapshot, its fluid fields sorted
+    by id, mean pressure, mean height, pressure range over the window, snapshots averaged)."""
+    files = snapshots(run_dir)
+    if not files:
+        raise FileNotFoundError(f"no snapshots in {run_dir}")
+    last = read_snapshot(files[-1])
+    window = case["reference"]["average_over"]
+    use = [last] if window is None else \
+        [s for s in map(read_snapshot, files) if s.time >= last.time - window * (1 + 1e-9)]
+    if window is not None and len(use) < 8:
+        raise ValueError(f"reference.average_over {window} s holds {len(use)} snapshots: write them closer "
+                         "(output.every, output.start)")
+    p, y = [], []
+    for s in use:
+        f = s.fields
+        o = np.argsort(f["id"], kind="stable")
+        fl = f["kind"][o] == 0
+        p.append(f["pressure"][o][fl] - case["physics"]["eos"]["background_pressure"])
+        y.append(f["position"][o][fl, -1])
+    o = np.argsort(last.fields["id"], kind="stable")
+    fields = {k: v[o][last.fields["kind"][o] == 0] for k, v in last.fields.items()}
+    p, y = np.array(p), np.array(y)
+    return last, fields, p.mean(axis=0), y.mean(axis=0), p.max(axis=0) - p.min(axis=0), len(use)
+
+
 def hydrostatic(case, run_dir) -> dict:
-    """Pressure L2 error / (rho0 g H) and max |v| / sqrt(g H) in the last snapshot."""
-    s = _final(run_dir)
-    f = s.fields
-    fluid = f["kind"] == 0
+    """Pressure L2 error / (rho0 g H) (of the time mean over reference.average_over, else of the
+    last snapshot; and the largest swing of the bottom row's pressure over that window, / rho0 g H)
+    and max |v| / sqrt(g H) in the last snapshot."""
+    last, f, p, y, swing, n = _settled(case, run_dir)
     g = float(np.linalg.norm(case["physics"]["gravity"]))
-    H = _fluid_block(case)["hi"][-1] - _fluid_block(case)["lo"][-1]
+    blk = _fluid_block(case)
+    H = blk["hi"][-1] - blk["lo"][-1]
     rho0 = case["physics"]["eos"]["rho0"]
-    y = f["position"][fluid, -1] - _fluid_block(case)["lo"][-1]
-    p = f["pressure"][fluid] - case["physics"]["eos"]["background_pressure"]
+    y = y - blk["lo"][-1]
     err = np.sqrt(np.mean((p - exact.hydrostatic_pressure(y, rho0, g, H)) ** 2)) / (rho0 * g * H)
-    vmax = np.linalg.norm(f["velocity"][fluid], axis=1).max() / np.sqrt(g * H)
+    vmax = np.linalg.norm(f["velocity"], axis=1).max() / np.sqrt(g * H)
+    bottom = y < y.min() + 0.5 * case["length"] / case["resolution"]
     return {"error_pressure_l2": float(err), "error_velocity_max": float(vmax),
-            "time_nondim": s.time * np.sqrt(g / H)}
+            "pressure_swing_bottom": float(swing[bottom].mean() / (rho0 * g * H)), "snapshots_averaged": n,
+            "time_nondim": last.time * np.sqrt(g / H)}
+
+
+def hydrostatic_layers(case, run_dir) -> dict:
+    """Liquid layers at rest (a two-layer tank): the pressure L2 error (time mean as for
+    :func:`hydrostatic`) over all fluid particles and over each material's, / the exact pressure
+    at the bottom; max |v| / sqrt(g H) (H the whole depth); and how far each layer moved (the
+    mean height of its particles against its initial one, / dx)."""
+    from ..materials import material_table
+
+    last, f, p, y, swing, n = _settled(case, run_dir)
+    g = float(np.linalg.norm(case["physics"]["gravity"]))
+    table = material_table(case)
+    blocks = [b for b in case["particles"] if b["type"] == "fluid_block"]
+    layers = [(b["lo"][-1], b["hi"][-1], table.rho0[table.code(b["material"])]) for b in blocks]
+    bottom, top = min(lo for lo, _, _ in layers), max(hi for _, hi, _ in layers)
+    scale = float(exact.layered_hydrostatic_pressure(np.array([bottom]), layers, g)[0])
+    err = p - exact.layered_hydrostatic_pressure(y, layers, g)
+    codes = f["material"] if "material" in f else np.zeros(len(y), np.int8)
+    by_material = {table.names[k]: float(np.sqrt(np.mean(err[codes == k] ** 2)) / scale) for k in np.unique(codes)}
+    dx = case["length"] / case["resolution"]
+    drift = {}
+    for b in blocks:  # a layer's particles' mean height: (lo + hi) / 2 at the start, on the lattice
+        k = table.code(b["material"])
+        drift[table.names[k]] = float((y[codes == k].mean() - 0.5 * (b["lo"][-1] + b["hi"][-1])) / dx)
+    H = top - bottom
+    vmax = np.linalg.norm(f["velocity"], axis=1).max() / np.sqrt(g * H)
+    low = y < y.min() + 0.5 * dx
+    return {"error_pressure_l2": float(np.sqrt(np.mean(err**2)) / scale), "error_pressure_l2_by_material": by_material,
+            "error_velocity_max": float(vmax), "layer_height_change_dx": drift,
+            "pressure_swing_bottom": float(swing[low].mean() / scale), "snapshots_averaged": n,
+            "time_nondim": last.time * np.sqrt(g / H)}
 
 
 def taylor_green(case, run_dir) -> dict:
@@ -145,6 +207,48 @@ def standing_wave(case, run_dir) -> dict:
     return {"error_period": abs(period * omega / (2 * np.pi) - 1.0), "period": period,
             "exact_period": float(2 * np.pi / omega), "decay_rate": decay, "modal_amplitude": amp,
             "amplitude_over_depth": A / d}
+
+
+def cavity(case, run_dir) -> dict:
+    """Lid-driven cavity against Ghia, Ghia & Shin (1982) at Re = 100: u / U along the vertical
+    centreline and v / U along the horizontal one, at their tabulated points inside the cavity
+    (the wall points, fixed by the boundary condition, left out). The velocity at a point is the
+    Shepard interpolation sum_j v_j W_j / sum_j W_j of the fluid particles (kernel of the case,
+    h), averaged over the snapshots of the last ``reference.average_over`` seconds. Returns the
+    largest and the RMS difference over both lines, / U, and each line's."""
+    from ..kernels import get_kernel
+
+    files = snapshots(run_dir)
+    if not files:
+        raise FileNotFoundError(f"no snapshots in {run_dir}")
+    last = read_snapshot(files[-1])
+    window = case["reference"]["average_over"]
+    use = [last] if window is None else \
+        [s for s in map(read_snapshot, files) if s.time >= last.time - window * (1 + 1e-9)]
+    blk = _fluid_block(case)
+    lo, L = np.asarray(blk["lo"], float), blk["hi"][0] - blk["lo"][0]
+    lid = next(b for b in case["particles"] if b["type"] == "walls")["velocity"][0]
+    data = np.genfromtxt(DATA / "ghia_1982_re100.csv", delimiter=",", comments="#", skip_header=3,
+                         dtype=None, encoding="ascii")
+    inside = [(line, c, v) for line, c, v in data if 0.0 < c < 1.0]
+    pts = np.array([[0.5, c] if line == "u" else [c, 0.5] for line, c, _ in inside]) * L + lo
+    comp = np.array([0 if line == "u" else 1 for line, _, _ in inside])
+    ghia = np.array([v for _, _, v in inside])
+    k = get_kernel(case["physics"]["kernel"], case["dim"])
+    h = case["physics"]["h_factor"] * case["length"] / case["resolution"]
+    got = np.zeros(len(pts))
+    for s in use:
+        f = s.fields
+        fl = f["kind"] == 0
+        x, v = f["position"][fl], f["velocity"][fl]
+        w = k.w(np.linalg.norm(pts[:, None, :] - x[None, :, :], axis=2), h)
+        along = np.where(comp[:, None] == 0, v[None, :, 0], v[None, :, 1])  # (points, particles): u or v
+        got += (along * w).sum(axis=1) / w.sum(axis=1)
+    err = got / len(use) / lid - ghia
+    u, vv = comp == 0, comp == 1
+    return {"error_max": float(np.abs(err).max()), "error_rms": float(np.sqrt(np.mean(err**2))),
+            "error_max_u": float(np.abs(err[u]).max()), "error_max_v": float(np.abs(err[vv]).max()),
+            "points": int(len(err)), "snapshots_averaged": len(use), "time": last.time}
 
 
 def load_table(name: str) -> np.ndarray:
@@ -315,8 +419,9 @@ def noh(case, run_dir) -> dict:
             "time": s.time}
 
 
-METRICS = {"hydrostatic": hydrostatic, "taylor_green": taylor_green, "poiseuille": poiseuille,
-           "martin_moyce": martin_moyce, "couette": couette, "standing_wave": standing_wave, "riemann": riemann, "sedov": sedov, "noh": noh}
+METRICS = {"hydrostatic": hydrostatic, "hydrostatic_layers": hydrostatic_layers, "taylor_green": taylor_green,
+           "poiseuille": poiseuille, "martin_moyce": martin_moyce, "couette": couette, "standing_wave": standing_wave,
+           "riemann": riemann, "sedov": sedov, "noh": noh, "cavity": cavity}
 
 
 def evaluate(case: dict, run_dir) -> dict | None:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from conftest import run_cli
 
-from sph_mpi import scheme as scheme_module
+from sph_mpi import stages
 from sph_mpi.case import load_case
 from sph_mpi.driver import Simulation
 from sph_mpi.errors import UnstableError
@@ -20,6 +20,7 @@ ONE_OF_EACH = {
     "tvf": ["taylor_green_2d", "--set", "resolution=24"],        # transport velocity, BQL, periodic
     "shifting": ["drop_impact_2d", "--set", "physics.shifting={}"],
     "gas": ["sedov_2d", "--set", "resolution=30"],               # adaptive h, energy equation
+    "materials": ["two_layer_tank_2d"],                          # material codes gathered, multiphase forms
 }
 
 
@@ -47,13 +48,13 @@ def _taylor_green(tmp_path):
 
 
 def test_a_stage_that_gathers_an_undeclared_field_is_caught(tmp_path, monkeypatch):
-    original = scheme_module.MomentumTVF.__init__
+    original = stages.MomentumTVF.__init__
 
     def forgets_pressure(self, *a, **kw):
         original(self, *a, **kw)
         self.gathers = tuple(f for f in self.gathers if f != "p")  # reads p of neighbours all the same
 
-    monkeypatch.setattr(scheme_module.MomentumTVF, "__init__", forgets_pressure)
+    monkeypatch.setattr(stages.MomentumTVF, "__init__", forgets_pressure)
     sim = Simulation(_taylor_green(tmp_path))  # without the check, the stale ghost pressures pass
     sim.initialise()
     assert sim.run(max_steps=5)["status"] == "stopped after --steps"
@@ -65,7 +66,7 @@ def test_a_stage_that_gathers_an_undeclared_field_is_caught(tmp_path, monkeypatc
 
 
 def test_a_stage_that_writes_an_undeclared_field_is_caught(tmp_path, monkeypatch):
-    monkeypatch.setattr(scheme_module.EquationOfState, "writes", ())
+    monkeypatch.setattr(stages.EquationOfState, "writes", ())
     monkeypatch.setenv(ENV, "1")
     sim = Simulation(_taylor_green(tmp_path))
     with pytest.raises(UndeclaredWrite, match="equation_of_state changed 'p'"):

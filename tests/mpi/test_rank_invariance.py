@@ -23,6 +23,8 @@ CASES = {
     "sod": ["sod_1d", "--set", "resolution=400"],
     # gas, 2D: a blast, h varying tenfold, the reach widened during the run
     "sedov": ["sedov_2d", "--set", "resolution=40"],
+    # two materials: per-material EOS, multiphase momentum and continuity, walls of blended EOS
+    "two_layers": ["two_layer_tank_2d", "--set", "output.start=0"],
 }
 
 

@@ -44,6 +44,15 @@ def test_every_bundled_case_validates_and_round_trips(name):
     (lambda d: d["physics"].update(density="summation"), "physics.delta_sph: density diffusion needs"),
     (lambda d: d["domain"].update(hi=[4.3, -1.0]), "domain.hi[1]: must be > domain.lo[1]"),
     (lambda d: d["physics"].update(gravity=[0.0, float("nan")]), "physics.gravity[1]: must be a finite number"),
+    (lambda d: d["particles"][0].update(material="oil"),
+     "particles[0].material: no material named 'oil' (the case has no materials: section)"),
+    (lambda d: (d.update(materials={"oil": {"rho0": 800.0}}), d["particles"][0].update(material="oli")),
+     "particles[0].material: no material named 'oli' (did you mean 'oil'?)"),
+    (lambda d: d.update(materials={"oil": {"rho0": -1.0}}), "materials.oil.rho0: must be > 0 (got -1.0)"),
+    (lambda d: d.update(materials={"oil": {"rho": 800.0}}), "materials.oil.rho: unknown key (did you mean 'rho0'?)"),
+    (lambda d: d.update(materials=[1, 2]), "materials: must be a mapping of names to entries"),
+    (lambda d: (d.update(materials={"oil": {"rho0": 800.0}}), d["physics"].pop("delta_sph"),
+                d["physics"].update(density="summation")), "physics.density: summation (rho = sum_j m_j W) mixes"),
 ])
 def test_bad_values_name_their_key_path(edit, message):
     d = base()
@@ -73,6 +82,17 @@ def test_set_overrides_any_key_and_rejects_unknown_ones():
         apply_overrides(base(), ["resolution"])
     with pytest.raises(CaseError, match="no list entry 7"):
         apply_overrides(base(), ["particles.7.lo=[0, 0]"])
+
+
+def test_material_codes_follow_the_case_and_a_set_reaches_a_material():
+    from sph_mpi.materials import material_table
+
+    case = load_case("two_layer_tank_2d", ["materials.light.c0=40"])
+    table = material_table(case)
+    assert table.names == ("physics.eos", "light") and table.several
+    assert table.rho0.tolist() == [1000.0, 500.0] and table.c0.tolist() == [31.32, 40.0]
+    assert not material_table(load_case("dam_break_2d")).several  # one liquid: no material field
+    assert "materials" not in load_case("dam_break_2d")  # and no key in its resolved case
 
 
 def test_yaml_is_read_safely():

@@ -5,7 +5,8 @@ import pytest
 from lattice import lattice
 
 from sph_mpi.kernels import get_kernel
-from sph_mpi.neighbours import CellGrid, NeighbourList
+from sph_mpi.cells import CellGrid
+from sph_mpi.neighbours import NeighbourList
 from sph_mpi.physics import gas
 from sph_mpi.reference.riemann import riemann, star_state
 

@@ -1,4 +1,4 @@
-"""Kept halo plans (driver._halo_plan): a plan reaching radius (1 + HALO_SKIN) stays complete
+"""Kept halo plans (halo_keeper.HaloKeeper): a plan reaching radius (1 + HALO_SKIN) stays complete
 while no row has moved HALO_SKIN radius, and the driver's bound on that motion holds."""
 
 import numpy as np
@@ -6,7 +6,8 @@ from mpi4py import MPI
 
 from sph_mpi.case import load_case
 from sph_mpi.decomposition import Decomposition, Domain
-from sph_mpi.driver import HALO_SKIN, Simulation
+from sph_mpi.driver import Simulation
+from sph_mpi.halo_keeper import HALO_SKIN
 
 
 def test_a_plan_with_a_skin_covers_rows_moved_less_than_the_skin():
@@ -37,18 +38,18 @@ def test_the_motion_bound_covers_every_row_between_plans(monkeypatch):
     sim = Simulation(case, MPI.COMM_WORLD, None)
     sim.initialise()  # its plan sees the initial positions
     at_plan = dict(zip(sim.state.owned("id").tolist(), sim.state.owned("x").copy()))
-    built = sim.halo_plans
+    built = sim.stepper.halo.plans
     kept = 0
     for _ in range(120):
         sim.run(max_steps=1)
         st = sim.state
         ids, x = st.owned("id"), st.owned("x")
-        if sim.halo_plans != built:  # a new plan this step: positions as it saw them
-            built = sim.halo_plans
+        if sim.stepper.halo.plans != built:  # a new plan this step: positions as it saw them
+            built = sim.stepper.halo.plans
             at_plan = dict(zip(ids.tolist(), x.copy()))
             continue
         kept += 1
         moved = max(np.linalg.norm(x[k] - at_plan[i]) for k, i in enumerate(ids.tolist()))
-        assert moved <= sim._moved * (1 + 1e-12), (sim.step, moved, sim._moved)
-        assert sim._moved <= HALO_SKIN * sim._plan_radius
+        assert moved <= sim.stepper.halo.moved * (1 + 1e-12), (sim.step, moved, sim.stepper.halo.moved)
+        assert sim.stepper.halo.moved <= HALO_SKIN * sim.stepper.halo.radius
     assert kept > 60

@@ -4,7 +4,8 @@ canonical order."""
 import numpy as np
 import pytest
 
-from sph_mpi.neighbours import REACH, CellGrid, NeighbourList, brute_force_neighbours, cell_order
+from sph_mpi.cells import REACH, CellGrid, cell_order
+from sph_mpi.neighbours import NeighbourList, brute_force_neighbours
 
 
 @pytest.mark.parametrize("dim", [1, 2, 3])

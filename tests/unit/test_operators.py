@@ -6,7 +6,8 @@ from lattice import lattice
 
 from sph_mpi import operators as op
 from sph_mpi.kernels import KERNELS, get_kernel
-from sph_mpi.neighbours import CellGrid, NeighbourList
+from sph_mpi.cells import CellGrid
+from sph_mpi.neighbours import NeighbourList
 
 
 def setup(name, dim, n, eta=1.3, jitter=0.0):

@@ -7,7 +7,8 @@ import pytest
 
 from sph_mpi.fields import FLUID, WALL
 from sph_mpi.kernels import get_kernel
-from sph_mpi.neighbours import CellGrid, NeighbourList
+from sph_mpi.cells import CellGrid
+from sph_mpi.neighbours import NeighbourList
 from sph_mpi.physics import gas, shifting, tvf, wcsph
 
 G = np.array([0.3, -9.81])
@@ -26,7 +27,8 @@ def cloud(n=500, walls=120, seed=0):
     return dict(x=x, kind=kind, v=rng.normal(size=(N, 2)), vt=vt, m=1.0 + 0.1 * rng.random(N),
                 rho=1000.0 + 5 * rng.normal(size=N), p=100.0 * rng.normal(size=N),
                 vw=rng.normal(size=(N, 2)), ids=np.arange(N, dtype=np.int64),
-                h=H * (0.8 + 0.2 * rng.random(N)), omega=1.0 + 0.1 * rng.random(N), alpha=rng.random(N))
+                h=H * (0.8 + 0.2 * rng.random(N)), omega=1.0 + 0.1 * rng.random(N), alpha=rng.random(N),
+                material=np.where(kind == WALL, 0, rng.integers(0, 3, N)).astype(np.int8))
 
 
 def half_list(c, k, slabs=1):
@@ -45,18 +47,31 @@ def brute(x, k):
     return rij, r, k.w(r, H), gw
 
 
-def _momentum(c, nl, k):
+def _momentum(c, nl, k, multiphase=False):
     a = np.zeros_like(c["x"])
-    wcsph.momentum(c["x"], c["v"], c["vw"], c["m"], c["rho"], c["p"] / c["rho"] ** 2, 1 / c["rho"], c["kind"],
-                   nl.half, k.code, 2, k.sigma, H, len(a), 0.1, 0.05, 30.0, 1e-3, True, G, a)
+    wcsph.momentum(c["x"], c["v"], c["vw"], c["m"], c["rho"], c["p"], c["p"] / c["rho"] ** 2, 1 / c["rho"],
+                   c["kind"], nl.half, k.code, 2, k.sigma, H, len(a), 0.1, 0.05, 30.0, 1e-3, True, multiphase, G, a)
     return {"a": a}
 
 
-def _continuity(c, nl, k):
+def _momentum_multiphase(c, nl, k):
+    return _momentum(c, nl, k, multiphase=True)
+
+
+ONE = np.zeros(0, np.int8)  # no material codes: one material
+C0, RHO0 = np.array([30.0]), np.array([1000.0])
+C0S, RHO0S = np.array([30.0, 40.0, 25.0]), np.array([1000.0, 500.0, 1300.0])  # three materials
+
+
+def _continuity(c, nl, k, mat=ONE, c0=C0, rho0=RHO0):
     drho, rhon = np.zeros(len(c["x"])), np.zeros(len(c["x"]))
-    wcsph.continuity(c["x"], c["v"], c["m"], c["rho"], c["kind"], nl.half, k.code, 2, k.sigma, H, len(drho),
-                     0.1, 30.0, 1000.0, G, drho, True, rhon, np.empty(len(drho)))
+    wcsph.continuity(c["x"], c["v"], c["m"], c["rho"], c["kind"], mat, nl.half, k.code, 2, k.sigma, H, len(drho),
+                     0.1, c0, rho0, G, drho, True, rhon, np.empty(len(drho)))
     return {"drho": drho, "rhon": rhon}
+
+
+def _continuity_materials(c, nl, k):
+    return _continuity(c, nl, k, c["material"], C0S, RHO0S)
 
 
 def _density(c, nl, k):
@@ -65,12 +80,17 @@ def _density(c, nl, k):
     return {"rho": rho}
 
 
-def _wall_state(c, nl, k):
+def _wall_state(c, nl, k, mat=ONE, c0=C0, rho0=RHO0):
     rho, p, vw = c["rho"].copy(), c["p"].copy(), np.zeros_like(c["x"])
-    wcsph.wall_state(c["x"], c["v"], rho, p, c["kind"], nl.half, k.code, 2, k.sigma, H, len(rho), G,
-                     wcsph.EOS_TAIT, 1000.0, 30.0, 7.0, 0.0, True, vw)
+    ref = np.zeros((len(rho), 2)) if len(mat) else np.zeros((0, 2))
+    wcsph.wall_state(c["x"], c["v"], rho, p, c["kind"], mat, nl.half, k.code, 2, k.sigma, H, len(rho), G,
+                     wcsph.EOS_TAIT, rho0, c0, 7.0, 0.0, True, vw, ref)
     wall = c["kind"] == WALL
     return {"p": np.where(wall, p, 0.0), "rho": np.where(wall, rho, 0.0), "vw": np.where(wall[:, None], vw, 0.0)}
+
+
+def _wall_state_materials(c, nl, k):
+    return _wall_state(c, nl, k, c["material"], C0S, RHO0S)
 
 
 def _tvf(c, nl, k, subtract=True):
@@ -109,15 +129,17 @@ def _gas(c, nl, k):
     return {"a": a, "du": du, "vsig": vs}
 
 
-KERNELS = {"momentum": _momentum, "continuity": _continuity, "density_summation": _density,
+KERNELS = {"momentum": _momentum, "momentum_multiphase": _momentum_multiphase, "continuity": _continuity, "density_summation": _density,
            "wall_state": _wall_state, "momentum_tvf": _tvf, "number_density": _number_density,
-           "shifting": _shifting, "gas_forces": _gas}
+           "shifting": _shifting, "gas_forces": _gas, "continuity_materials": _continuity_materials,
+           "wall_state_materials": _wall_state_materials}
 
 
 # the pair kernels each entry of KERNELS runs (momentum_tvf's also computes the neighbour mean)
-COVERS = {"momentum": {"momentum"}, "continuity": {"continuity"}, "density_summation": {"density_summation"},
+COVERS = {"momentum": {"momentum"}, "momentum_multiphase": {"momentum"}, "continuity": {"continuity"}, "density_summation": {"density_summation"},
           "wall_state": {"wall_state"}, "momentum_tvf": {"momentum_tvf", "neighbour_mean_pressure"},
-          "number_density": {"number_density"}, "shifting": {"shifting_velocity"}, "gas_forces": {"gas_forces"}}
+          "number_density": {"number_density"}, "shifting": {"shifting_velocity"}, "gas_forces": {"gas_forces"},
+          "continuity_materials": {"continuity"}, "wall_state_materials": {"wall_state"}}
 
 
 def pair_kernels():

@@ -6,7 +6,8 @@ import pytest
 from sph_mpi.case import load_case
 from sph_mpi.fields import FLUID, WALL
 from sph_mpi.kernels import get_kernel
-from sph_mpi.neighbours import CellGrid, NeighbourList
+from sph_mpi.cells import CellGrid
+from sph_mpi.neighbours import NeighbourList
 from sph_mpi.physics import wcsph
 from sph_mpi.scheme import build_scheme, plan_exchanges
 
@@ -60,8 +61,9 @@ def test_continuity_with_delta_sph_matches_brute_force():
     nl = nlist(c, k, h)
     delta, c0, rho0, gamma = 0.1, 30.0, 1000.0, 7.0
     out = np.zeros(len(c["x"]))
-    wcsph.continuity(c["x"], c["v"], c["m"], c["rho"], c["kind"], nl.half, k.code, 2, k.sigma, h,
-                     len(out), delta, c0, rho0, G, out, False, out, np.empty(len(out)))
+    wcsph.continuity(c["x"], c["v"], c["m"], c["rho"], c["kind"], np.zeros(0, np.int8), nl.half, k.code, 2,
+                     k.sigma, h, len(out), delta, np.array([c0]), np.array([rho0]), G, out, False, out,
+                     np.empty(len(out)))
     rij, r, _, dw = pairs(c["x"], k, h)
     with np.errstate(invalid="ignore", divide="ignore"):
         gradw = np.where(r[..., None] > 0, dw[..., None] * rij / r[..., None], 0.0)
@@ -81,14 +83,16 @@ def test_continuity_with_delta_sph_matches_brute_force():
     np.testing.assert_allclose(out[fluid], ref[fluid], rtol=1e-10, atol=1e-10 * np.abs(ref).max())
 
 
-@pytest.mark.parametrize("no_slip", [True, False])
-def test_momentum_matches_brute_force(no_slip):
+@pytest.mark.parametrize("no_slip,multiphase", [(True, False), (False, False), (True, True)])
+def test_momentum_matches_brute_force(no_slip, multiphase):
+    """The symmetric form; with ``multiphase`` (several materials) the pressure term of Hu &
+    Adams (2006)."""
     c, k, h = cloud(), get_kernel("wendland_c2", 2), 0.06
     nl = nlist(c, k, h)
     alpha, beta, c0, nu = 0.1, 0.05, 30.0, 1e-3
     a = np.zeros_like(c["x"])
-    wcsph.momentum(c["x"], c["v"], c["vw"], c["m"], c["rho"], c["p"] / c["rho"] ** 2, 1 / c["rho"], c["kind"],
-                   nl.half, k.code, 2, k.sigma, h, len(a), alpha, beta, c0, nu, no_slip, G, a)
+    wcsph.momentum(c["x"], c["v"], c["vw"], c["m"], c["rho"], c["p"], c["p"] / c["rho"] ** 2, 1 / c["rho"],
+                   c["kind"], nl.half, k.code, 2, k.sigma, h, len(a), alpha, beta, c0, nu, no_slip, multiphase, G, a)
     rij, r, _, dw = pairs(c["x"], k, h)
     with np.errstate(invalid="ignore", divide="ignore"):
         gradw = np.where(r[..., None] > 0, dw[..., None] * rij / r[..., None], 0.0)
@@ -101,6 +105,11 @@ def test_momentum_matches_brute_force(no_slip):
     rhobar = 0.5 * (c["rho"][:, None] + c["rho"][None, :])
     Pi = np.where((vr < 0) & viscous, (-alpha * c0 * mu + beta * mu**2) / rhobar, 0.0)
     pij = c["p"][:, None] / c["rho"][:, None] ** 2 + c["p"][None, :] / c["rho"][None, :] ** 2 + Pi
+    if multiphase:  # Hu & Adams (2006)
+        rho, p, m = c["rho"], c["p"], c["m"]
+        V2 = (m / rho) ** 2
+        pt = (rho[None, :] * p[:, None] + rho[:, None] * p[None, :]) / (rho[:, None] + rho[None, :])
+        pij = pt * (V2[:, None] + V2[None, :]) / (m[:, None] * m[None, :]) + Pi
     ref = -(c["m"][None, :, None] * pij[..., None] * gradw).sum(axis=1)
     lam = c["m"][None, :] * nu * (c["rho"][:, None] + c["rho"][None, :]) / (c["rho"][:, None] * c["rho"][None, :]) \
         * (rij * gradw).sum(axis=2) / (r**2 + 0.01 * h * h)
@@ -115,8 +124,9 @@ def test_pair_forces_conserve_momentum_to_round_off():
     c, k, h = cloud(walls=0), get_kernel("wendland_c2", 2), 0.06
     nl = nlist(c, k, h)
     a = np.zeros_like(c["x"])
-    wcsph.momentum(c["x"], c["v"], c["v"], c["m"], c["rho"], c["p"] / c["rho"] ** 2, 1 / c["rho"], c["kind"],
-                   nl.half, k.code, 2, k.sigma, h, len(a), 0.1, 0.1, 30.0, 1e-3, False, np.zeros(2), a)
+    wcsph.momentum(c["x"], c["v"], c["v"], c["m"], c["rho"], c["p"], c["p"] / c["rho"] ** 2, 1 / c["rho"],
+                   c["kind"], nl.half, k.code, 2, k.sigma, h, len(a), 0.1, 0.1, 30.0, 1e-3, False, False,
+                   np.zeros(2), a)
     total = (c["m"][:, None] * a).sum(axis=0)
     scale = np.abs(c["m"][:, None] * a).sum(axis=0)
     assert np.all(np.abs(total) < 1e-13 * scale), (total, scale)
@@ -126,10 +136,17 @@ def test_equation_of_state_and_its_inverse():
     rho = np.array([990.0, 1000.0, 1013.0])
     kind = np.zeros(3, np.int8)
     p = np.zeros(3)
-    wcsph.equation_of_state(rho, kind, 3, wcsph.EOS_LINEAR, 1000.0, 20.0, 7.0, 5.0, p)
+    one, rho0, c0 = np.zeros(0, np.int8), np.array([1000.0]), np.array([20.0])
+    wcsph.equation_of_state(rho, kind, one, 3, wcsph.EOS_LINEAR, rho0, c0, 7.0, 5.0, p)
     np.testing.assert_allclose(p, 400.0 * (rho - 1000.0) + 5.0)
-    wcsph.equation_of_state(rho, kind, 3, wcsph.EOS_TAIT, 1000.0, 20.0, 7.0, 0.0, p)
+    wcsph.equation_of_state(rho, kind, one, 3, wcsph.EOS_TAIT, rho0, c0, 7.0, 0.0, p)
     np.testing.assert_allclose(p, 1000.0 * 400.0 / 7.0 * ((rho / 1000.0) ** 7 - 1.0))
+    # several materials: each row with its own rho0 and c0
+    mat = np.array([1, 0, 1], np.int8)
+    wcsph.equation_of_state(rho, kind, mat, 3, wcsph.EOS_TAIT, np.array([1000.0, 990.0]), np.array([20.0, 30.0]),
+                            7.0, 0.0, p)
+    r0, c = np.where(mat == 1, 990.0, 1000.0), np.where(mat == 1, 30.0, 20.0)
+    np.testing.assert_allclose(p, r0 * c**2 / 7.0 * ((rho / r0) ** 7 - 1.0))
 
 
 def test_wall_state_extrapolates_hydrostatic_pressure():
@@ -147,10 +164,18 @@ def test_wall_state_extrapolates_hydrostatic_pressure():
     vw = np.zeros_like(x)
     nl = NeighbourList().build(CellGrid(np.array([-1.0, -1.0]), k.support(h), x, np.arange(len(x))), x, 1,
                                radius=k.support(h))
-    wcsph.wall_state(x, v, rho, p, kind, nl.half, k.code, 2, k.sigma, h, 1, g, wcsph.EOS_LINEAR,
-                     1000.0, 20.0, 7.0, 0.0, True, vw)
+    wcsph.wall_state(x, v, rho, p, kind, np.zeros(0, np.int8), nl.half, k.code, 2, k.sigma, h, 1, g,
+                     wcsph.EOS_LINEAR, np.array([1000.0]), np.array([20.0]), 7.0, 0.0, True, vw, np.zeros((0, 2)))
     assert abs(p[0] - 1000.0 * 9.81 * (0.1 + dx / 2)) < 1e-9 * p[0]
     assert abs(rho[0] - (1000.0 + p[0] / 400.0)) < 1e-9
+    # several materials: a wall under a column of material 1 takes material 1's EOS
+    mat = np.concatenate([[0], np.ones(len(fluid), np.int8)]).astype(np.int8)
+    rho[:] = 500.0
+    p[1:] = 500.0 * 9.81 * (0.1 - fluid[:, 1])
+    wcsph.wall_state(x, v, rho, p, kind, mat, nl.half, k.code, 2, k.sigma, h, 1, g, wcsph.EOS_LINEAR,
+                     np.array([1000.0, 500.0]), np.array([20.0, 30.0]), 7.0, 0.0, True, vw, np.zeros((len(x), 2)))
+    assert abs(p[0] - 500.0 * 9.81 * (0.1 + dx / 2)) < 1e-9 * p[0]
+    assert abs(rho[0] - (500.0 + p[0] / 900.0)) < 1e-9
 
 
 def test_a_scene_builds_only_the_stages_and_fields_it_needs():

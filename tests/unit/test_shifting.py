@@ -4,7 +4,8 @@ import numpy as np
 from lattice import lattice
 
 from sph_mpi.kernels import get_kernel
-from sph_mpi.neighbours import CellGrid, NeighbourList
+from sph_mpi.cells import CellGrid
+from sph_mpi.neighbours import NeighbourList
 from sph_mpi.physics.shifting import shifting_velocity
 
 

@@ -25,6 +25,14 @@ allid = np.arange(N * N, dtype=np.int64)
 mine = allid % comm.size == comm.rank
 rows = {"x": allx[mine].copy(), "id": allid[mine], "f": 1.5 * allid[mine], "kind": (allid[mine] % 3).astype(np.int8)}
 
+
+def tensor(ids):
+    """A symmetric 2D tensor per row (xx, xy, yy), a function of the id: tensors travel like any field."""
+    return np.stack([ids * 1.0, -0.5 * ids, ids + 0.25], axis=1)
+
+
+rows["S"] = tensor(allid[mine])
+
 dec = Decomposition(comm, domain)
 dec.partition(rows["x"], np.ones(len(rows["x"])))
 rows = dec.migrate(rows, "x") or rows
@@ -33,6 +41,7 @@ assert np.all(dec.owners(rows["x"]) == comm.rank)
 ids = np.concatenate(comm.allgather(rows["id"]))
 assert np.array_equal(np.sort(ids), allid), "migration lost or duplicated particles"
 assert np.array_equal(rows["f"], 1.5 * rows["id"]) and np.array_equal(rows["kind"], rows["id"] % 3)
+assert np.array_equal(rows["S"], tensor(rows["id"])), "a tensor field did not follow its particles"
 counts = comm.allgather(len(rows["id"]))
 imbalance = max(counts) / np.mean(counts)
 
@@ -46,6 +55,7 @@ for k, a in rows.items():
 plan.exchange(state, shifted="x")
 x, idr = state["x"], state["id"]
 assert np.array_equal(state["f"][n:], 1.5 * idr[n:]), "ghost field values differ from their owners'"
+assert np.array_equal(state["S"][n:], tensor(idr[n:])), "ghost tensors differ from their owners'"
 # ghost positions are the owners' positions, shifted by a whole period at most
 d = x[n:] - allx[idr[n:]]
 assert np.allclose(d[:, 1], 0.0, atol=0) and np.all(np.isin(np.round(d[:, 0], 12), [0.0, 1.0, -1.0]))

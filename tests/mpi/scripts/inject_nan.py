@@ -12,18 +12,18 @@ from sph_mpi.cli import main
 
 OUT = sys.argv[1]
 
-import sph_mpi.driver as driver  # noqa: E402
+from sph_mpi.stepper import Stepper  # noqa: E402
 
-real = driver.Simulation._run_stages
+real = Stepper.run_stages
 
 
-def poisoned(self, dt):
-    real(self, dt)
-    if self.step == 7:
+def poisoned(self, dt, t, step, unstable):
+    real(self, dt, t, step, unstable)
+    if step == 7:
         ids = self.state.owned("id")
         hit = np.flatnonzero(ids == 17)
         self.state.owned("v")[hit] = np.nan
 
 
-driver.Simulation._run_stages = poisoned
+Stepper.run_stages = poisoned
 sys.exit(main(["dam_break_2d", "--set", "resolution=16", "--set", "watchdog.backup_every=3", "--output", OUT]))

@@ -22,12 +22,17 @@ def expected(ids):
     return pos, (ids % 7).astype(np.int8)
 
 
+def stress(ids):
+    """A symmetric 3D tensor per row, stored as xx, xy, xz, yy, yz, zz."""
+    return np.stack([ids * (k + 1.0) for k in range(6)], axis=1)
+
+
 if mode == "write":
     counts = [int(c) for c in sys.argv[3].split(",")]
     start = sum(counts[: comm.rank])
     ids = np.arange(start, start + counts[comm.rank], dtype=np.int64)
     pos, kind = expected(ids)
-    write_snapshot(comm, f"{d}/snap.h5", {"id": ids, "position": pos, "kind": kind},
+    write_snapshot(comm, f"{d}/snap.h5", {"id": ids, "position": pos, "kind": kind, "stress": stress(ids)},
                    step=17, time=0.125, dim=3, attrs={"case": "name: demo\nx: [1, 2]\n"})
 elif mode == "read":
     s = read_snapshot(f"{d}/snap.h5", comm=comm)
@@ -35,6 +40,7 @@ elif mode == "read":
     pos, kind = expected(ids)
     assert np.array_equal(s.fields["position"], pos), "position differs"
     assert np.array_equal(s.fields["kind"], kind), "kind differs"
+    assert np.array_equal(s.fields["stress"], stress(ids)), "a symmetric 3D tensor (6 components) differs"
     assert s.step == 17 and s.time == 0.125 and s.dim == 3, s.attrs
     assert s.attrs["case"] == "name: demo\nx: [1, 2]\n"
     got = comm.gather(ids, root=0)

@@ -1,0 +1,267 @@
+"""The case schema: every key a case may have, its kind, default, allowed values and meaning.
+
+:mod:`sph_mpi.case` validates a case against it, fills in the defaults and checks what the schema
+cannot say (constraints between keys).
+"""
+
+from __future__ import annotations
+
+REQUIRED = object()
+
+
+class Spec:
+    """One value: its kind, default, allowed values and a check."""
+
+    def __init__(self, kind: str, default=REQUIRED, doc: str = "", choices=None, check=None,
+                 length: str | int | None = None, nullable: bool = False):
+        self.kind, self.default, self.doc = kind, default, doc
+        self.choices, self.check, self.length, self.nullable = choices, check, length, nullable
+
+
+class Section:
+    """A mapping of keys to Specs or Sections. ``optional``: absent means the feature is off."""
+
+    def __init__(self, keys: dict, doc: str = "", optional: bool = False):
+        self.keys, self.doc, self.optional = keys, doc, optional
+
+
+class Named:
+    """A mapping of names the case chooses to Sections of one shape (``materials:``)."""
+
+    def __init__(self, section: Section, doc: str = ""):
+        self.section, self.doc = section, doc
+
+
+class Builders:
+    """A list of initial-condition builders, each a Section chosen by its ``type`` key."""
+
+    def __init__(self, types: dict[str, Section]):
+        self.types = types
+
+
+def positive(v):
+    return None if v > 0 else "must be > 0"
+
+
+def non_negative(v):
+    return None if v >= 0 else "must be >= 0"
+
+
+def fraction(v):
+    return None if 0 < v <= 1 else "must be in (0, 1]"
+
+
+def at_least(lo):
+    return lambda v: None if v >= lo else f"must be >= {lo}"
+
+
+def _positive_vector(v):
+    return None if all(c > 0 for c in v) else "every component must be > 0"
+
+
+VELOCITY = Spec("vector", None, "uniform initial velocity (m/s); default at rest", length="dim", nullable=True)
+
+BUILDERS = {
+    "fluid_block": Section({
+        "type": Spec("str"),
+        "lo": Spec("vector", doc="lower corner of the block (m)", length="dim"),
+        "hi": Spec("vector", doc="upper corner of the block (m)", length="dim"),
+        "velocity": VELOCITY,
+        "hydrostatic": Spec("bool", False, "start in hydrostatic equilibrium with gravity: "
+                            "p = rho0 |g| (depth below the block's top), density from the EOS"),
+        "material": Spec("str", None, "the liquid of the block: a name under materials: (default: "
+                         "physics.eos's)", nullable=True),
+        "surface_wave": Section({
+            "amplitude": Spec("float", doc="A: the top face is at hi + A cos(k (x - lo)) (m)"),
+            "wavenumber": Spec("float", doc="k (rad/m); pi / (tank length) is the first sloshing mode",
+                               check=positive),
+        }, "a displaced free surface (the block's top along the last axis), at rest", optional=True),
+    }, "a lattice of fluid particles filling a box, spacing dx"),
+    "walls": Section({
+        "type": Spec("str"),
+        "lo": Spec("vector", doc="inner lower corner of the container (m)", length="dim"),
+        "hi": Spec("vector", doc="inner upper corner of the container (m)", length="dim"),
+        "sides": Spec("strs", None, "which faces carry a wall: x-, x+, y-, y+, z-, z+ (default all)",
+                      nullable=True),
+        "layers": Spec("int", None, "dummy-particle layers (default: enough to fill the kernel support)",
+                       check=at_least(1), nullable=True),
+        "velocity": Spec("vector", None, "velocity of the wall (m/s), which slides along itself: the particles "
+                         "stay put (a plate in a periodic direction); default at rest", length="dim", nullable=True),
+        "moving_sides": Spec("strs", None, "the sides that move with that velocity (default: all)", nullable=True),
+    }, "dummy wall particles outside the faces of a box"),
+    "shock_tube": Section({
+        "type": Spec("str"),
+        "lo": Spec("vector", doc="lower corner of the tube (m)", length="dim"),
+        "hi": Spec("vector", doc="upper corner of the tube (m)", length="dim"),
+        "x0": Spec("float", doc="position of the initial discontinuity along x (m)"),
+        "left": Section({"rho": Spec("float", check=positive), "p": Spec("float", check=positive),
+                         "v": Spec("float", 0.0)}),
+        "right": Section({"rho": Spec("float", check=positive), "p": Spec("float", check=positive),
+                          "v": Spec("float", 0.0)}),
+    }, "two uniform gas states with equal-mass particles (the left state sets the spacing dx)"),
+    "sedov": Section({
+        "type": Spec("str"),
+        "rho0": Spec("float", 1.0, "ambient density", check=positive),
+        "energy": Spec("float", 1.0, "blast energy E (J, per unit length^(3-d))", check=positive),
+        "p_ambient": Spec("float", 1e-6, "ambient pressure", check=positive),
+        "radius": Spec("float", 2.0, "injection radius in particle spacings", check=positive),
+        "centre": Spec("vector", None, "blast centre (default: the domain's centre)", length="dim", nullable=True),
+    }, "a point explosion in uniform gas filling the domain (Sedov-Taylor)"),
+    "noh": Section({
+        "type": Spec("str"),
+        "rho0": Spec("float", 1.0, "density of the inflowing gas", check=positive),
+        "speed": Spec("float", 1.0, "inflow speed towards the centre (m/s)", check=positive),
+        "p_ambient": Spec("float", 1e-6, "pressure of the cold inflow", check=positive),
+        "centre": Spec("vector", None, "implosion centre (default: the domain's centre)", length="dim",
+                       nullable=True),
+    }, "uniform cold gas streaming radially inwards everywhere (Noh 1987)"),
+    "taylor_green": Section({
+        "type": Spec("str"),
+        "velocity": Spec("float", 1.0, "U, the vortex's peak initial speed (m/s)", check=positive),
+        "perturbation": Spec("float", 0.0, "random displacement of the lattice, in units of dx",
+                             check=non_negative),
+        "seed": Spec("int", 1, "seed of that displacement"),
+    }, "the 2D Taylor-Green vortex u = -U cos(2 pi x) sin(2 pi y), v = U sin(2 pi x) cos(2 pi y) "
+       "filling the periodic unit domain"),
+}
+
+PHYSICS = Section({
+    "scheme": Spec("str", "wcsph", "wcsph: weakly compressible liquid; gas: compressible ideal gas with "
+                   "an energy equation and adaptive smoothing lengths", choices=["wcsph", "gas"]),
+    "kernel": Spec("str", "wendland_c2", "smoothing kernel",
+                   choices=["cubic_spline", "quintic_spline", "wendland_c2", "wendland_c4"]),
+    "h_factor": Spec("float", 1.3, "h = h_factor dx", check=positive),
+    "density": Spec("str", "continuity", "summation (rho = sum m W) or continuity (d rho/dt)",
+                    choices=["summation", "continuity"]),
+    "eos": Section({
+        "type": Spec("str", "tait", "linear: p = c0^2 (rho - rho0); tait: p = B((rho/rho0)^gamma - 1)",
+                     choices=["linear", "tait"]),
+        "rho0": Spec("float", 1000.0, "reference density (kg/m^d)", check=positive),
+        "c0": Spec("float", None, "artificial sound speed (m/s): ~10x the largest flow speed (wcsph)",
+                   check=positive, nullable=True),
+        "gamma": Spec("float", 7.0, "Tait exponent", check=positive),
+        "background_pressure": Spec("float", 0.0, "added to every pressure (Pa)"),
+    }),
+    "viscosity": Section({
+        "alpha": Spec("float", 0.0, "Monaghan artificial viscosity alpha", check=non_negative),
+        "beta": Spec("float", 0.0, "Monaghan artificial viscosity beta", check=non_negative),
+        "nu": Spec("float", 0.0, "kinematic viscosity (m^2/s), Morris et al. (1997) laminar term",
+                   check=non_negative),
+    }),
+    "gravity": Spec("vector", None, "uniform body acceleration (m/s^2): gravity or a driving force",
+                    length="dim", nullable=True),
+    "walls": Section({
+        "slip": Spec("str", "no_slip", "no_slip or free_slip (Adami, Hu & Adams 2012)",
+                     choices=["no_slip", "free_slip"]),
+    }),
+    "delta_sph": Section({
+        "delta": Spec("float", 0.1, "density diffusion coefficient", check=positive),
+        "hydrostatic_correction": Spec("bool", True, "Fourtakas et al. (2019) correction under gravity"),
+    }, "delta-SPH density diffusion (Molteni & Colagrossi 2009); needs density: continuity",
+        optional=True),
+    "gas": Section({
+        "gamma": Spec("float", 5.0 / 3.0, "adiabatic index of the ideal gas", check=positive),
+        "eta": Spec("float", 1.2, "h = eta (m / rho)^(1/d)", check=positive),
+        "alpha": Spec("float", 1.0, "artificial viscosity coefficient", check=non_negative),
+        "switch": Spec("str", "balsara", "viscosity switch: balsara (1995) or none", choices=["balsara", "none"]),
+        "conductivity": Spec("float", 1.0, "artificial conductivity alpha_u (Price 2008)", check=non_negative),
+        "h_max_factor": Spec("float", 10.0, "no h grows beyond this many times the largest initial h",
+                             check=at_least(1.0)),
+    }, "compressible SPH for an ideal gas (physics.scheme: gas)", optional=True),
+    "shifting": Section({
+        "coefficient": Spec("float", 2.0, "A in D = A h |v| dt (Skillen et al. 2013)", check=positive),
+        "anti_clumping": Spec("float", 0.2, "R of the anti-clumping term R (W / W(dx))^4 (Lind 2012)",
+                              check=non_negative),
+        "surface_threshold": Spec("float", 0.75, "a particle whose div r is below this fraction of d is "
+                                  "at a free surface and is shifted only along it", check=fraction),
+    }, "particle shifting (Lind et al. 2012), free-surface aware", optional=True),
+    "transport_velocity": Section({
+        "background_pressure": Spec("float", doc="p_b of the transport velocity (Pa); Adami 2013 use "
+                                    "rho0 c0^2", check=positive),
+        "subtract_average_pressure": Spec("bool", False, "subtract each particle's neighbour-average "
+                                          "pressure in the pressure force (Basa, Quinlan & Lastiwka 2009)"),
+    }, "transport-velocity formulation (Adami, Hu & Adams 2013). With density: summation the "
+       "pressure follows the number density (their scheme); with density: continuity it follows an "
+       "integrated density, so it can start from a given pressure field (as EDAC does), while the "
+       "volumes still come from the number density", optional=True),
+}, "the physics of the scheme")
+
+MATERIAL = Section({
+    "rho0": Spec("float", doc="rest density (kg/m^d)", check=positive),
+    "c0": Spec("float", None, "artificial sound speed (m/s); default physics.eos.c0", check=positive,
+               nullable=True),
+}, "a liquid: its own rest density and sound speed; the EOS type, gamma and background pressure are "
+   "physics.eos's")
+
+TIME = Section({
+    "end": Spec("float", doc="end time (s)", check=positive),
+    "cfl": Spec("float", 0.25, "C in dt = C h / (c0 + |v|max)", check=fraction),
+    "dt": Spec("float", None, "fixed time step (s); default adaptive", check=positive, nullable=True),
+})
+
+OUTPUT = Section({
+    "every": Spec("float", None, "snapshot interval in simulated time (s)", check=positive, nullable=True),
+    "start": Spec("float", 0.0, "no snapshot before this time (s), but the initial one: a fine interval "
+                  "over the end of a long run only", check=non_negative),
+    "every_steps": Spec("int", None, "snapshot interval in steps", check=at_least(1), nullable=True),
+    "fields": Spec("strs", None, "snapshot fields (default: the scene's own; id and position always)",
+                   nullable=True),
+    "checkpoint_every": Spec("int", None, "also write a checkpoint every this many steps (a checkpoint is "
+                             "always written when a run ends or is stopped)", check=at_least(1), nullable=True),
+    "checkpoints_kept": Spec("int", 2, "keep this many of the newest checkpoints; older ones are deleted",
+                             check=at_least(1)),
+})
+
+PARALLEL = Section({
+    "rebalance_threshold": Spec("float", 1.1, "repartition when max/mean load exceeds this",
+                                check=at_least(1.0)),
+    "wall_weight": Spec("float", 0.3, "cost of a wall particle relative to a fluid particle",
+                        check=non_negative),
+})
+
+WATCHDOG = Section({
+    "density_bounds": Spec("floats", [0.5, 2.0], "allowed rho / rho0 of liquid particles (physics.scheme "
+                           "wcsph; null: no bounds)",
+                           length=2, nullable=True),
+    "dt_floor": Spec("float", 1e-3, "stop when dt falls below this fraction of the first step's dt",
+                     check=positive),
+    "max_dt_ratio": Spec("float", 4.0, "stop when a fixed time.dt exceeds the stable limit this many times",
+                         check=positive),
+    "backup_every": Spec("int", 20, "keep a copy of the state every this many steps, to checkpoint the last "
+                         "good one (null: no copy, ~80 bytes per particle less in 2D; then only periodic "
+                         "checkpoints on disk are left)", check=at_least(1), nullable=True),
+}, "the instability watchdog (sph_mpi.watchdog)")
+
+REFERENCE = Section({
+    "type": Spec("str", doc="the exact solution or experiment the case is compared with",
+                 choices=["hydrostatic", "hydrostatic_layers", "taylor_green", "martin_moyce", "poiseuille", "couette", "standing_wave",
+                          "riemann", "sedov", "noh", "cavity"]),
+    "time": Spec("float", None, "compare at this time (default: the last snapshot)", check=positive, nullable=True),
+    "window": Spec("floats", None, "the part of the domain along x compared (riemann: the tube between the "
+                   "two discontinuities)", length=2, nullable=True),
+    "average_over": Spec("float", None, "hydrostatic and cavity cases: compare the time mean over the "
+                         "snapshots of this last stretch of the run (s), to see through the acoustic ringing a "
+                         "weakly compressible liquid keeps (default: the last snapshot alone)", check=positive,
+                         nullable=True),
+}, optional=True)
+
+CASE = Section({
+    "name": Spec("str"),
+    "description": Spec("str", ""),
+    "dim": Spec("int", doc="1, 2 or 3", choices=[1, 2, 3]),
+    "length": Spec("float", doc="characteristic length (m)", check=positive),
+    "resolution": Spec("int", doc="particles across the characteristic length", check=at_least(2)),
+    "domain": Section({
+        "lo": Spec("vector", length="dim"),
+        "hi": Spec("vector", length="dim"),
+        "periodic": Spec("bools", None, "periodic axes (default none)", length="dim", nullable=True),
+    }),
+    "particles": Builders(BUILDERS),
+    "materials": Named(MATERIAL, "liquids of their own density beside physics.eos's (sph_mpi.materials)"),
+    "physics": PHYSICS,
+    "time": TIME,
+    "output": OUTPUT,
+    "parallel": PARALLEL,
+    "watchdog": WATCHDOG,
+    "reference": REFERENCE,
+})

@@ -1,0 +1,77 @@
+"""How far a particle's neighbours reach: the scheme hook behind the halo, cells and pair list.
+
+A scheme of one smoothing length h (the liquids) has one interaction radius kappa h for the whole
+run. The gas scheme gives each particle its own h, solved with its density, so the reach follows
+the largest h: the neighbour list holds every pair within kappa h_reach max(h_i, h_j), with
+h_reach = 1.2 at first. When some particle's h would outgrow that, the density stage reports it,
+the step's exchange is repeated with h_reach 1.25 times larger, and later steps ease it back.
+
+Physics never calls MPI: the global maximum of h arrives as ``global_max``, a callable the stepper
+supplies, with the domain whose periodic lengths bound the radius.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import CaseError
+
+WIDEN = 1.25       # factor on h_reach after a density stage found it too short
+H_REACH_MIN = 1.2  # the reach every run starts from and eases back to
+
+
+class FixedReach:
+    """One radius for the whole run (kappa h)."""
+
+    moves = False  # rows and radius unchanged: a kept halo plan holds, and only its rows can leave
+
+    def __init__(self, radius: float):
+        self.r = float(radius)
+
+    def radius(self, st, global_max, domain) -> float:
+        return self.r
+
+    def build(self, nl, grid, st, inert, slabs, scratch, stages) -> None:
+        nl.build(grid, st["x"], st.n_owned, radius=self.r, inert=inert, slabs=slabs, scratch=scratch)
+
+    def widen(self) -> None:  # pragma: no cover - no stage of a fixed-h scheme reports
+        raise AssertionError("a fixed-h scheme has nothing to widen")
+
+    def settle(self, widened: bool) -> None:
+        pass
+
+
+class SmoothingLengthReach:
+    """Per-particle h: the reach kappa h_reach max h, no h beyond h_max_factor x the largest initial h."""
+
+    moves = True
+
+    def __init__(self, kappa: float, h_max_factor: float):
+        self.kappa, self.h_max_factor = float(kappa), float(h_max_factor)
+        self.h_reach = H_REACH_MIN
+        self.h_cap = None  # set from the first (initial) h
+
+    def radius(self, st, global_max, domain) -> float:
+        hmax = global_max(float(st.owned("h").max()) if st.n_owned else 0.0)
+        if self.h_cap is None:
+            self.h_cap = self.h_max_factor * hmax
+        radius = self.kappa * self.h_reach * hmax
+        try:
+            domain.check_radius(radius)
+        except ValueError as exc:
+            raise CaseError(f"smoothing lengths grew too large for the periodic box: {exc}") from None
+        return radius
+
+    def build(self, nl, grid, st, inert, slabs, scratch, stages) -> None:
+        reach = self.h_reach * st["h"]
+        nl.build(grid, st["x"], st.n_owned, h=reach, kappa=self.kappa, inert=inert, slabs=slabs, scratch=scratch)
+        for stage in stages:
+            if stage.reports:  # how far each h may grow: the list holds everyone within that
+                stage.reach = np.minimum(reach[: st.n_owned], self.h_cap)
+
+    def widen(self) -> None:
+        self.h_reach *= WIDEN
+
+    def settle(self, widened: bool) -> None:
+        if widened:
+            self.h_reach = max(H_REACH_MIN, self.h_reach / WIDEN)  # ease back once it fits again

@@ -1,0 +1,414 @@
+"""The stages of a time step: each a small object around one numba kernel.
+
+A stage declares the fields it ``reads`` on its
+own rows, the fields it ``gathers`` from neighbour rows (ghosts must hold current values), and
+the fields it ``writes`` (owned rows). From these declarations alone :func:`sph_mpi.scheme.plan_exchanges`
+derives where the stepper must refresh ghosts, and which per-row stages can simply run on the
+ghost rows as well (their inputs being current there) instead of costing an exchange.
+
+A stage's arguments are arrays and numbers: the kernels take no objects.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import operators
+from .fields import tensor_index
+from .integrator import kick_scalar
+from .physics import gas, shifting, tvf, wcsph
+from .scratch import Scratch
+
+EOS_CODES = {"linear": wcsph.EOS_LINEAR, "tait": wcsph.EOS_TAIT}
+
+
+EMPTY = np.zeros(0)  # what a kernel gets for a scratch array it will not read
+NO_CODES = np.zeros(0, np.int8)  # the material codes of a one-material run: code 0 everywhere
+
+
+def material_codes(s, materials):
+    """The ``material`` field of a run of several materials, else NO_CODES."""
+    return s.state["material"] if materials.several else NO_CODES
+
+
+def _with_material(fields: tuple, materials) -> tuple:
+    return fields + ("material",) if materials.several else fields
+
+
+@dataclass
+class StepData:
+    """What a stage sees: the state, the neighbour list (its half list, and the gather view of
+    the owned rows on demand), the step, and the scheme's scratch."""
+
+    state: object
+    nl: object
+    n: int          # rows to compute: n_owned, or n_total for a per-row stage run on ghosts too
+    dt: float
+    t: float
+    scratch: Scratch = field(default_factory=Scratch)
+
+
+class Stage:
+    name = "stage"
+    reads: tuple = ()
+    gathers: tuple = ()
+    writes: tuple = ()
+    per_row = False  # a pure per-row map: may run on ghost rows when its reads are current there
+    reports = False  # run() leaves a status (status()) that the driver must agree on over all ranks
+
+    def describe(self) -> str:
+        return self.name
+
+    def status(self) -> int:
+        return 0
+
+    def run(self, s: StepData) -> None:  # pragma: no cover - every stage overrides it
+        raise NotImplementedError
+
+
+class _KernelStage(Stage):
+    def __init__(self, kernel, h):
+        self.k, self.h = kernel, float(h)
+
+    @property
+    def kargs(self):
+        return (self.k.code, self.k.dim, self.k.sigma, self.h)
+
+
+class DensitySummation(_KernelStage):
+    name = "density_summation"
+    reads = ("kind",)
+    gathers = ("x", "m")
+    writes = ("rho",)
+
+    def run(self, s):
+        st = s.state
+        wcsph.density_summation(st["x"], st["m"], st["kind"], s.nl.half, *self.kargs, s.n, st["rho"])
+
+
+class Continuity(_KernelStage):
+    name = "continuity"
+    reads = ("kind", "m")
+
+    def __init__(self, kernel, h, materials, gravity, delta=0.0, hydrostatic=True, number_density=False):
+        super().__init__(kernel, h)
+        self.delta = float(delta)
+        self.materials = materials
+        self.gathers = _with_material(("x", "v", "m", "rho", "kind"), materials)
+        self.g = np.asarray(gravity, float) if hydrostatic else np.zeros(len(gravity))
+        self.number_density = bool(number_density)  # fused: rhon from the same pair loop
+        self.writes = ("drho", "rhon") if number_density else ("drho",)
+
+    def describe(self):
+        text = f"continuity + delta-SPH (delta {self.delta:g})" if self.delta else "continuity"
+        return text + (", and number_density (rhon_i = m_i sum_j W_ij) in the same pass" if self.number_density
+                       else "")
+
+    def run(self, s):
+        st = s.state
+        rhon = st["rhon"] if self.number_density else st["drho"]  # unused without the flag
+        vol = s.scratch.rows(0, st.n_total) if self.delta or self.materials.several else EMPTY
+        mt = self.materials
+        wcsph.continuity(st["x"], st["v"], st["m"], st["rho"], st["kind"], material_codes(s, mt), s.nl.half,
+                         *self.kargs, s.n, self.delta, mt.c0, mt.rho0, self.g, st["drho"], self.number_density,
+                         rhon, vol)
+
+
+class CloseDensity(Stage):
+    """rho += drho dt/2: the second half-kick of the density, before the EOS needs it."""
+
+    name = "close_density"
+    reads = ("rho", "drho", "kind")
+    writes = ("rho",)
+
+    def run(self, s):
+        st = s.state
+        kick_scalar(st["rho"], st["drho"], st["kind"], s.n, 0.5 * s.dt)
+
+
+class EquationOfState(Stage):
+    name = "equation_of_state"
+    writes = ("p",)
+    per_row = True
+
+    def __init__(self, eos, materials):
+        self.code = EOS_CODES[eos["type"]]
+        self.gamma, self.pb = eos["gamma"], eos["background_pressure"]
+        self.materials = materials
+        self.reads = _with_material(("rho", "kind"), materials)
+        self.label = "linear" if self.code == wcsph.EOS_LINEAR else f"Tait, gamma {self.gamma:g}"
+
+    def describe(self):
+        mt = self.materials
+        if not mt.several:
+            return f"equation_of_state ({self.label}, c0 {mt.c0[0]:g} m/s)"
+        each = ", ".join(f"{n}: rho0 {r:g}, c0 {c:g}" for n, r, c in zip(mt.names, mt.rho0, mt.c0))
+        return f"equation_of_state ({self.label}; by material: {each})"
+
+    def run(self, s):
+        st, mt = s.state, self.materials
+        wcsph.equation_of_state(st["rho"], st["kind"], material_codes(s, mt), s.n, self.code, mt.rho0, mt.c0,
+                                self.gamma, self.pb, st["p"])
+
+
+class WallState(_KernelStage):
+    name = "wall_state"
+    reads = ("kind",)
+    writes = ("p", "rho", "vw")
+
+    def __init__(self, kernel, h, eos, materials, gravity, no_slip):
+        super().__init__(kernel, h)
+        self.code = EOS_CODES[eos["type"]]
+        self.gamma, self.pb = eos["gamma"], eos["background_pressure"]
+        self.materials = materials
+        self.gathers = _with_material(("x", "v", "rho", "p", "kind"), materials)
+        self.g = np.asarray(gravity, float)
+        self.no_slip = bool(no_slip)
+
+    def describe(self):
+        return f"wall_state (Adami 2012, {'no-slip' if self.no_slip else 'free-slip'})"
+
+    def run(self, s):
+        st = s.state
+        mt = self.materials
+        ref = s.scratch.rows(0, st.n_total, 2) if mt.several else EMPTY.reshape(0, 2)
+        wcsph.wall_state(st["x"], st["v"], st["rho"], st["p"], st["kind"], material_codes(s, mt), s.nl.half,
+                         *self.kargs, s.n, self.g, self.code, mt.rho0, mt.c0, self.gamma, self.pb, self.no_slip,
+                         st["vw"], ref)
+
+
+class Momentum(_KernelStage):
+    name = "momentum"
+    reads = ("kind",)
+    writes = ("a",)
+
+    def __init__(self, kernel, h, c0, alpha, beta, nu, gravity, walls, no_slip, materials):
+        super().__init__(kernel, h)
+        self.c0, self.alpha, self.beta, self.nu = float(c0), float(alpha), float(beta), float(nu)
+        self.g = np.asarray(gravity, float)
+        self.walls, self.wall_viscous = walls, bool(walls and no_slip)
+        self.materials = materials
+        self.gathers = ("x", "v", "m", "rho", "p", "kind") + (("vw",) if walls else ())
+
+    def describe(self):
+        parts = ["pressure"]
+        if self.alpha or self.beta:
+            parts.append(f"artificial viscosity (alpha {self.alpha:g}, beta {self.beta:g})")
+        if self.nu:
+            parts.append(f"laminar viscosity (nu {self.nu:g} m^2/s)")
+        if np.any(self.g):
+            parts.append(f"body force {self.g.tolist()} m/s^2")
+        return "momentum: " + ", ".join(parts) + (" (multiphase pressure term, Colagrossi & Landrini 2003)"
+                                                  if self.materials.several else "")
+
+    def run(self, s):
+        st = s.state
+        rows = st.n_total
+        multi = self.materials.several
+        prho2 = s.scratch.rows(0, rows)
+        # 1 / rho: only the laminar viscosity and the multiphase pressure term read it
+        irho = s.scratch.rows(1, rows) if self.nu or multi else EMPTY
+        wcsph.pressure_over_density2(st["rho"], st["p"], rows, prho2, irho)
+        m = st["m"]
+        if multi:  # rho V per row: a wall weighs by its lattice volume at its own density
+            m = s.scratch.rows(2, rows)
+            wcsph.volume_mass(st["m"], st["rho"], st["kind"], self.materials.rho0[0], rows, m)
+        vw = st["vw"] if self.walls else st["v"]  # no walls: the kernel never reads it
+        wcsph.momentum(st["x"], st["v"], vw, m, st["rho"], st["p"], prho2, irho, st["kind"], s.nl.half,
+                       *self.kargs, s.n, self.alpha, self.beta, self.c0, self.nu, self.wall_viscous, multi,
+                       self.g, st["a"])
+
+
+class NumberDensity(_KernelStage):
+    name = "number_density"
+    reads = ("kind", "m")
+    gathers = ("x",)
+    writes = ("rho",)
+
+    def describe(self):
+        return "number_density (rho_i = m_i sum_j W_ij, Adami 2013)"
+
+    def run(self, s):
+        st = s.state
+        tvf.number_density(st["x"], st["m"], st["kind"], s.nl.half, *self.kargs, s.n, st["rho"])
+
+
+class MomentumTVF(_KernelStage):
+    name = "momentum_tvf"
+    reads = ("kind", "m")
+    writes = ("a", "at")
+
+    def __init__(self, kernel, h, nu, p_background, gravity, walls, no_slip, volume="rho",
+                 subtract_average=False):
+        super().__init__(kernel, h)
+        self.nu, self.pb = float(nu), float(p_background)
+        self.subtract_average = bool(subtract_average)
+        self.g = np.asarray(gravity, float)
+        self.walls, self.wall_viscous = walls, bool(walls and no_slip)
+        self.volume = volume  # the density that gives particle volumes V = m / rho
+        self.gathers = ("x", "v", "vt", "m", volume, "p", "kind") + (("vw",) if walls else ())
+
+    def describe(self):
+        return (f"momentum_tvf: pressure{' - neighbour average (BQL 2009)' if self.subtract_average else ''}, "
+                f"extra stress A, laminar viscosity (nu {self.nu:g} m^2/s), background pressure {self.pb:g} Pa "
+                "(Adami 2013)")
+
+    def run(self, s):
+        st = s.state
+        vw = st["vw"] if self.walls else st["v"]
+        v2 = s.scratch.rows(0, st.n_total)  # V^2 per row
+        tvf.volume_squared(st["m"], st[self.volume], st.n_total, v2)
+        pavg = EMPTY.reshape(0, 2)
+        if self.subtract_average:  # the neighbour-mean pressure of each row, and its count
+            pavg = s.scratch.rows(1, st.n_total, 2)
+            # on every row: a pair's term for row j uses j's own average
+            tvf.neighbour_mean_pressure(st["p"], s.nl.half, st.n_total, pavg)
+        tvf.momentum_tvf(st["x"], st["v"], st["vt"], vw, st["m"], st[self.volume], v2, st["p"], pavg,
+                         st["kind"], s.nl.half, *self.kargs, s.n, self.nu, self.pb, self.wall_viscous,
+                         self.subtract_average, self.g, st["a"], st["at"])
+
+
+class ParticleShifting(_KernelStage):
+    name = "particle_shifting"
+    reads = ("kind", "v")
+    gathers = ("x", "m", "rho", "kind")
+    writes = ("vs",)
+
+    def __init__(self, kernel, h, dx, spec):
+        super().__init__(kernel, h)
+        self.dx, self.A, self.R, self.surface = float(dx), spec["coefficient"], spec["anti_clumping"], \
+            spec["surface_threshold"]
+
+    def describe(self):
+        return (f"particle_shifting (Lind 2012; A {self.A:g}, R {self.R:g}, free surface below "
+                f"{self.surface:g} d): v_s for the next drift")
+
+    def run(self, s):
+        st = s.state
+        acc = s.scratch.rows(0, st.n_total, 7)  # per-row sums
+        shifting.shifting_velocity(st["x"], st["v"], st["m"], st["rho"], st["kind"], s.nl.half, *self.kargs, s.n,
+                                   self.dx, self.A, self.R, self.surface, acc, st["vs"])
+
+
+class DensityAndSmoothingLength(_KernelStage):
+    """Solve h and rho together per particle (Newton); Omega, div v and curl v at the solution
+    (of the predicted velocity vp).
+
+    status(): 1 if some h reached the neighbour list's reach (the driver widens it and repeats
+    the step's exchange), 2 if an iteration did not converge.
+    """
+
+    name = "density_and_h"
+    reads = ("kind", "m")
+    gathers = ("x", "vp", "m", "kind")
+    writes = ("h", "rho", "omega", "divv", "curlv")
+    reports = True
+
+    def __init__(self, kernel, eta):
+        self.k, self.eta = kernel, float(eta)
+        self.reach = None  # the h each row may grow to: set by the driver with the neighbour list
+        self._flag = np.zeros(0, np.int8)
+
+    def describe(self):
+        return f"density_and_h: rho = sum m W(h_i), h = {self.eta:g} (m / rho)^(1/d), grad-h Omega, div v, curl v"
+
+    def run(self, s):
+        st = s.state
+        if self._flag.shape[0] < s.n:
+            self._flag = np.zeros(2 * s.n, np.int8)
+        # a per-particle Newton iteration: it needs each row's neighbours in one place (the gather view)
+        full = s.nl.full()
+        gas.density_and_h(st["x"], st["vp"], st["m"], st["h"], st["kind"], full.start, full.nbr, self.k.code,
+                          self.k.dim, self.k.sigma, s.n, self.eta, self.reach, 1e-8, 50, st["rho"], st["omega"],
+                          st["divv"], st["curlv"], self._flag)
+        self._n = s.n
+
+    def status(self):
+        return int(self._flag[: self._n].max()) if self._n else 0
+
+
+class IdealGas(Stage):
+    name = "ideal_gas"
+    reads = ("rho", "up", "kind")
+    writes = ("p", "cs")
+    per_row = True
+
+    def __init__(self, gamma):
+        self.gamma = float(gamma)
+
+    def describe(self):
+        return f"ideal_gas: p = (gamma - 1) rho u, gamma {self.gamma:g}"
+
+    def run(self, s):
+        st = s.state
+        gas.ideal_gas(st["rho"], st["up"], st["kind"], s.n, self.gamma, st["p"], st["cs"])
+
+
+class ViscositySwitch(Stage):
+    name = "viscosity_switch"
+    reads = ("divv", "curlv", "cs", "h", "kind")
+    writes = ("alpha",)
+    per_row = True
+
+    def __init__(self, alpha, switch):
+        self.alpha, self.switch = float(alpha), switch == "balsara"
+
+    def describe(self):
+        return f"viscosity_switch: alpha {self.alpha:g}" + (" x Balsara (1995) factor" if self.switch else "")
+
+    def run(self, s):
+        st = s.state
+        gas.balsara(st["divv"], st["curlv"], st["cs"], st["h"], st["kind"], s.n, self.alpha, self.switch, st["alpha"])
+
+
+class GasForces(Stage):
+    name = "gas_forces"
+    reads = ("kind",)
+    gathers = ("x", "vp", "m", "rho", "p", "cs", "h", "omega", "up", "alpha", "kind")
+    writes = ("a", "du", "vsig")
+
+    def __init__(self, kernel, alpha_u):
+        self.k, self.alpha_u = kernel, float(alpha_u)
+
+    def describe(self):
+        return ("gas_forces: grad-h pressure force and p dV work, Monaghan viscosity, conductivity "
+                f"(alpha_u {self.alpha_u:g}), signal speeds")
+
+    def run(self, s):
+        st = s.state
+        gas.gas_forces(st["x"], st["vp"], st["m"], st["rho"], st["p"], st["cs"], st["h"], st["omega"], st["up"],
+                       st["alpha"], st["kind"], s.nl.half, self.k.code, self.k.dim, self.k.sigma, s.n, self.alpha_u,
+                       st["a"], st["du"], st["vsig"])
+
+
+class StrainRate(_KernelStage):
+    """D = (grad v + grad v^T) / 2 of every fluid row, for output (``output.fields: [strain_rate]``).
+
+    grad v from the difference form with the linear correction of Bonet & Lok (1999), over every
+    neighbour (walls with their own velocity): exact for a linear velocity field at any particle,
+    beside a wall or a free surface too (:mod:`sph_mpi.operators`). A diagnostic: it changes
+    nothing the step computes, and costs a gather view and d + 1 neighbour passes per step.
+    """
+
+    name = "strain_rate"
+    reads = ("kind",)
+    gathers = ("x", "m", "rho", "v")
+    writes = ("strain_rate",)
+
+    def describe(self):
+        return "strain_rate: D = sym(grad v), corrected difference gradient (Bonet & Lok 1999), for output"
+
+    def run(self, s):
+        st, k, dim = s.state, self.k, self.k.dim
+        x, m, rho, v = st["x"], st["m"], st["rho"], st["v"]
+        grads = [operators.gradient(k, s.nl, x, m, rho, v[:, c], self.h) for c in range(dim)]  # grad v_c
+        linv = operators.correction_matrices(k, s.nl, x, m, rho, self.h)
+        out = st["strain_rate"]
+        for a in range(dim):
+            for b in range(a, dim):
+                # (grad v)_ab = d v_b / d x_a, corrected: L^-1 applied to each component's gradient
+                dab = np.einsum("ic,ic->i", linv[:, a, :], grads[b]) + np.einsum("ic,ic->i", linv[:, b, :], grads[a])
+                out[: s.n, tensor_index(dim, a, b)] = 0.5 * np.where(st["kind"][: s.n] == 0, dab, 0.0)
+

@@ -1,0 +1,140 @@
+"""One kick-drift-kick step: the scheme's stages between two half-kicks, with every exchange.
+
+    kick(dt/2) -> advection hook (v~ under the transport velocity) -> drift(dt) -> predict ->
+    exchange point: wrap periodic, [rebalance], migrate, [re-sort by cell], halo (the kept plan
+    while it holds), cell list, neighbour list -> stages, with the halo refreshes the scheme
+    planned -> kick(dt/2)
+
+The stepper owns the per-step machinery (neighbour list, cell grid, scratch, halo keeper); the
+scheme supplies what differs between schemes through its hooks (``advection``, ``reach``).
+Physics never calls MPI: the only collectives here are the decomposition's and the agreements
+(a stage's status, the largest h) that every rank must share.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numba
+from mpi4py import MPI
+
+from . import exchange_check
+from .exchange_check import ExchangeCheck
+from .halo_keeper import HaloKeeper
+from .integrator import kick_scalar, kick_vector
+from .cells import CellGrid, cell_order
+from .neighbours import NeighbourList
+from .stages import StepData
+from .scratch import Scratch
+
+REORDER_EVERY = 25  # steps between re-sorting owned rows by cell (locality only: results do not depend on it)
+RETRIES = 6         # exchanges a step may repeat while smoothing lengths outgrow the reach
+
+
+def kick(st, pairs, n: int, dt: float) -> None:
+    """quantity += rate dt on the fluid rows, for each (quantity, rate)."""
+    for q, rate in pairs:
+        (kick_vector if st[q].ndim == 2 else kick_scalar)(st[q], st[rate], st["kind"], n, dt)
+
+
+class Stepper:
+    def __init__(self, comm, scheme, domain, dec, state, balance, timers):
+        self.comm, self.scheme, self.domain, self.dec, self.state = comm, scheme, domain, dec, state
+        self.balance, self.timers = balance, timers
+        self.halo = HaloKeeper(comm, dec)
+        self.nl = NeighbourList()
+        self.scratch = Scratch()  # the search's and the stages' per-row temporaries, one set for all
+        self.grid = None          # the last step's cell grid: the next one reuses its arrays
+        # SPH_MPI_CHECK_EXCHANGES=1: stale ghost fields poisoned, undeclared writes caught
+        self.check = ExchangeCheck(state) if exchange_check.enabled() else None
+
+    def _global_max(self, value: float) -> float:
+        return self.comm.allreduce(value, op=MPI.MAX) if self.comm.size > 1 else value
+
+    def predict(self, half_dt: float) -> None:
+        """predicted = quantity + rate dt/2 (the quantity itself at t = 0)."""
+        st, n = self.state, self.state.n_owned
+        for pred, q, rate in self.scheme.predict:
+            st.owned(pred)[:] = st.owned(q)
+            kick(st, [(pred, rate)], n, half_dt)
+
+    def first_half(self, dt: float) -> None:
+        """Kick, advect, drift and predict: the particles at the new time, before any exchange."""
+        st, sch = self.state, self.scheme
+        kick(st, sch.kicks, st.n_owned, 0.5 * dt)
+        sch.advection.prepare(st, st.n_owned, 0.5 * dt)
+        self.halo.add_motion(sch.advection.drift(st, st.n_owned, dt))
+        self.predict(0.5 * dt)
+
+    def second_half(self, dt: float) -> None:
+        kick(self.state, self.scheme.closes, self.state.n_owned, 0.5 * dt)
+
+    def exchange(self, step: int, reorder: bool = False) -> None:
+        """Migrate, [reorder], halo plan and exchange, cell list, neighbour list."""
+        st, sch, tm, bal = self.state, self.scheme, self.timers, self.balance
+        t0 = time.perf_counter()
+        x = st.owned("x")
+        wrapped = self.domain.wrap(x)  # a wrapped row jumped by L: the halo plan must be rebuilt
+        rebalanced = bal.due()
+        if rebalanced:
+            self.dec.partition(x, bal.weights(st.owned("kind")))
+            bal.rebalanced()
+        rows = None  # on one rank nothing migrates
+        if self.comm.size > 1:
+            # while the last plan holds, only the rows it sends can have left
+            suspects = None if (wrapped or rebalanced or sch.reach.moves) else self.halo.rows_that_can_leave()
+            rows = self.dec.migrate(st.conserved_owned(), "x", suspects=suspects)
+        if rows is not None:
+            st.set_owned(rows)
+            bal.count(st.owned("kind"))
+        t1 = time.perf_counter()
+        tm["migrate"] += t1 - t0
+        radius = sch.reach.radius(st, self._global_max, self.domain)
+        reordered = reorder or step % REORDER_EVERY == 0
+        if reordered:
+            st.permute_owned(cell_order(st.owned("x"), st.owned("id"), st.n_owned, self.domain.lo, radius))
+        plan, kept = self.halo.plan_for(st.owned("x"), st.n_owned, radius,
+                                        fresh=rows is not None or reordered or rebalanced or wrapped > 0)
+        st.set_ghost_count(plan.n_ghost)
+        plan.exchange(st.capacity_arrays(sch.replayed_halo_fields if kept else sch.halo_fields), shifted="x")
+        t2 = time.perf_counter()
+        tm["halo"] += t2 - t1
+        inert = None if sch.inert_kind is None else st["kind"] == sch.inert_kind
+        self.grid = CellGrid(self.domain.lo, radius, st["x"], st["id"], reuse=self.grid, inert=inert)
+        # one slab of the pair sums per thread
+        sch.reach.build(self.nl, self.grid, st, inert, numba.get_num_threads(), self.scratch, sch.stages)
+        tm["neighbours"] += time.perf_counter() - t2
+
+    def run_stages(self, dt: float, t: float, step: int, unstable) -> None:
+        """The scheme's program; a reporting stage may ask for a longer reach (the step's
+        exchange is then repeated) or declare the step unstable (``unstable(message)``)."""
+        st, tm = self.state, self.timers
+        for attempt in range(RETRIES):
+            for item in self.scheme.program:
+                t0 = time.perf_counter()
+                if item[0] == "halo":
+                    self.halo.plan.exchange(st.capacity_arrays(item[1]), shifted="x")
+                    tm["halo"] += time.perf_counter() - t0
+                    continue
+                stage, on_ghosts = item[1], item[2]
+                if self.check is not None:
+                    self.check.before(stage, item[3])
+                stage.run(StepData(st, self.nl, st.n_total if on_ghosts else st.n_owned, dt, t, self.scratch))
+                if self.check is not None:
+                    self.check.after(stage)
+                tm[stage.name] += time.perf_counter() - t0
+                if stage.reports:
+                    code = stage.status()
+                    if self.comm.size > 1:
+                        code = self.comm.allreduce(code, op=MPI.MAX)
+                    if code == 2:
+                        unstable(f"the smoothing-length iteration did not converge at step {step}, t = {t:.6g} s")
+                    if code == 1:
+                        break  # some h needs a longer reach than the neighbour list has
+            else:
+                self.scheme.reach.settle(widened=attempt > 0)
+                return
+            self.scheme.reach.widen()
+            self.exchange(step)
+        unstable(f"smoothing lengths kept outgrowing the neighbour search at step {step}, "
+                 f"t = {t:.6g} s (h reached h_max_factor times the initial h?)")
