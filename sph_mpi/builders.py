@@ -208,6 +208,8 @@ class Walls(Builder):
         self.pb = physics["eos"]["background_pressure"]
         self.velocity = np.array(spec["velocity"], float) if spec.get("velocity") is not None else None
         self.moving = spec.get("moving_sides") or sides
+        self.motion = spec.get("motion")  # a prescribed motion of the whole box (sph_mpi.motion), or None
+        self.body = 0                      # its body code, set by make_builders (1, 2, ...)
 
     def size(self):
         return _product(self.counts)
@@ -297,6 +299,8 @@ def make_builders(case: dict) -> list[Builder]:
         else:  # pragma: no cover - the schema admits only the types above
             raise AssertionError(t)
     _stack_layers([b for b in out if isinstance(b, FluidBlock) and b.hydrostatic], physics["gravity"])
+    for code, b in enumerate((b for b in out if getattr(b, "motion", None) is not None), start=1):
+        b.body = code
     return out
 
 

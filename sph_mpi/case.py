@@ -76,7 +76,12 @@ def _check_value(spec: Spec, v, path: str, dim: int | None):
         v = [_check_value(Spec(item), c, f"{path}[{i}]", dim) for i, c in enumerate(v)]
         want = dim if spec.length == "dim" else spec.length
         if want is not None and len(v) != want:
-            _fail(path, f"must have {want} entries (one per dimension), not {len(v)}")
+            _fail(path, f"must have {want} entries" + (" (one per dimension)" if spec.length == "dim" else "")
+                  + f", not {len(v)}")
+    elif k == "table":  # rows of numbers, one more than dim + 1 each (t, one per axis, theta)
+        if not isinstance(v, list) or not v:
+            _fail(path, f"must be a non-empty list of rows, not {v!r}")
+        v = [_check_value(Spec("floats", length=(dim or 0) + 2), r, f"{path}[{i}]", dim) for i, r in enumerate(v)]
     else:  # pragma: no cover - a schema error, not a user error
         raise AssertionError(k)
     if spec.choices is not None and v not in spec.choices:
@@ -209,6 +214,8 @@ def _cross_checks(c: dict) -> None:
             for s in b["sides"]:
                 if s not in valid:
                     _fail(f"particles[{i}].sides", f"{s!r} is not a side of a {dim}D box ({', '.join(valid)})")
+        if b["type"] == "walls" and "motion" in b:
+            _check_motion(b["motion"], f"particles[{i}].motion")
         if b["type"] == "taylor_green":
             if dim != 2:
                 _fail(f"particles[{i}].type", "taylor_green is a 2D vortex (dim: 2)")
@@ -225,6 +232,18 @@ def _cross_checks(c: dict) -> None:
                   f"periodic length {hi[d] - lo[d]:g} m along axis {d}")
     if out["fields"] is not None:
         out["fields"] = list(dict.fromkeys(out["fields"]))
+
+
+def _check_motion(mo: dict, path: str) -> None:
+    """What each type of prescribed motion needs."""
+    need = {"linear": ["velocity"], "sinusoidal": ["amplitude", "period"], "table": ["table"]}[mo["type"]]
+    for key in need:
+        if mo[key] is None:
+            _fail(f"{path}.{key}", f"is required for a {mo['type']} motion")
+    if mo["type"] == "table":
+        t = [row[0] for row in mo["table"]]
+        if t[0] != 0.0 or any(b <= a for a, b in zip(t, t[1:])):
+            _fail(f"{path}.table", "the times (first column) must start at 0 and increase")
 
 
 def validate(data: Any) -> dict:

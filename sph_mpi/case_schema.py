@@ -59,6 +59,24 @@ def _positive_vector(v):
     return None if all(c > 0 for c in v) else "every component must be > 0"
 
 
+MOTION = Section({
+    "type": Spec("str", doc="linear: d = V t, theta = omega t; sinusoidal: d = A sin(2 pi t / T + phase), "
+                 "theta = Theta sin(2 pi t / T + phase); table: d and theta interpolated linearly between "
+                 "rows (t, d..., theta)", choices=["linear", "sinusoidal", "table"]),
+    "velocity": Spec("vector", None, "linear: V (m/s)", length="dim", nullable=True),
+    "amplitude": Spec("vector", None, "sinusoidal: A (m)", length="dim", nullable=True),
+    "period": Spec("float", None, "sinusoidal: T (s)", check=positive, nullable=True),
+    "phase": Spec("float", 0.0, "sinusoidal: the phase at t = 0 (rad)"),
+    "ramp": Spec("float", 0.0, "sinusoidal: the motion grows as (1 - cos(pi t / ramp)) / 2 over this time (s), "
+                 "so that it starts without a jolt", check=non_negative),
+    "rotation": Spec("float", 0.0, "linear: omega (rad/s); sinusoidal: Theta (rad); about z through the centre"),
+    "centre": Spec("vector", None, "the centre of rotation at t = 0 (m; default the box's centre); it moves with d",
+                   length="dim", nullable=True),
+    "table": Spec("table", None, "table: rows [t, d_x, (d_y, (d_z),) theta], t increasing from 0; held at the last "
+                  "row after it", nullable=True),
+}, "prescribed motion of the whole wall box: x(t) = c + d(t) + R(theta(t)) (x(0) - c); its velocity and "
+   "acceleration enter the wall model (sph_mpi.motion)", optional=True)
+
 VELOCITY = Spec("vector", None, "uniform initial velocity (m/s); default at rest", length="dim", nullable=True)
 
 BUILDERS = {
@@ -88,6 +106,7 @@ BUILDERS = {
         "velocity": Spec("vector", None, "velocity of the wall (m/s), which slides along itself: the particles "
                          "stay put (a plate in a periodic direction); default at rest", length="dim", nullable=True),
         "moving_sides": Spec("strs", None, "the sides that move with that velocity (default: all)", nullable=True),
+        "motion": MOTION,
     }, "dummy wall particles outside the faces of a box"),
     "shock_tube": Section({
         "type": Spec("str"),
@@ -235,11 +254,13 @@ WATCHDOG = Section({
 REFERENCE = Section({
     "type": Spec("str", doc="the exact solution or experiment the case is compared with",
                  choices=["hydrostatic", "hydrostatic_layers", "taylor_green", "martin_moyce", "poiseuille", "couette", "standing_wave",
-                          "riemann", "sedov", "noh", "cavity"]),
+                          "riemann", "sedov", "noh", "cavity", "wavemaker"]),
     "time": Spec("float", None, "compare at this time (default: the last snapshot)", check=positive, nullable=True),
     "window": Spec("floats", None, "the part of the domain along x compared (riemann: the tube between the "
                    "two discontinuities)", length=2, nullable=True),
-    "average_over": Spec("float", None, "hydrostatic and cavity cases: compare the time mean over the "
+    "gauge": Spec("float", None, "wavemaker: the wave gauge's distance from the piston's rest position (m)",
+                  check=positive, nullable=True),
+    "average_over": Spec("float", None, "hydrostatic, cavity and wavemaker cases: compare the time mean over the "
                          "snapshots of this last stretch of the run (s), to see through the acoustic ringing a "
                          "weakly compressible liquid keeps (default: the last snapshot alone)", check=positive,
                          nullable=True),

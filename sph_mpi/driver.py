@@ -97,8 +97,7 @@ class Simulation:
             self.folder.prepare()
         rows, self.counts = initial_rows(self.comm, self.scheme, self.case)
         self._distribute(rows)
-        self.scheme.advection.prepare(self.state, self.state.n_owned, 0.0)
-        self.stepper.predict(0.0)
+        self.stepper.start(self.t)
         self.stepper.exchange(self.step, reorder=True)
         self.stepper.run_stages(0.0, self.t, self.step, self._unstable)
         self.dt = self._next_dt()
@@ -134,7 +133,7 @@ class Simulation:
         """One kick-drift-kick step of length dt (:class:`sph_mpi.stepper.Stepper`)."""
         tm, stepper = self.timers, self.stepper
         t0 = time.perf_counter()
-        stepper.first_half(dt)
+        stepper.first_half(dt, self.t + dt)
         tm["integrate"] += time.perf_counter() - t0
         self.step += 1
         self.t += dt

@@ -79,6 +79,9 @@ _REGISTRY = [
     Field("curlv", "velocity_curl", "f8", SCALAR, "1/s", "velocity curl magnitude"),
     Field("vsig", "signal_velocity", "f8", SCALAR, "m/s", "largest signal velocity among neighbours"),
     Field("vs", "shifting_velocity", "f8", VECTOR, "m/s", "particle shifting velocity, applied at the next drift"),
+    Field("body", "body", "i1", SCALAR, "1", "moving body code: 0 none, k the k-th moving wall box (sph_mpi.motion)"),
+    Field("x0", "initial_position", "f8", VECTOR, "m", "a moving body's particle at t = 0: its motion places it"),
+    Field("ab", "body_acceleration", "f8", VECTOR, "m/s^2", "a moving body's prescribed acceleration (wall model)"),
     Field("strain_rate", "strain_rate", "f8", TENSOR, "1/s",
           "D = (grad v + grad v^T) / 2, the symmetric velocity gradient (tensor_labels order)"),
 ]

@@ -27,6 +27,9 @@ def initial_rows(comm, scheme, case) -> tuple[dict[str, np.ndarray], dict[str, i
         pts["kind"] = np.full(n, b.kind, np.int8)
         if "material" in sch.conserved:  # walls and gases: code 0
             pts["material"] = np.full(n, getattr(b, "material", 0), np.int8)
+        if "body" in sch.conserved:  # moving walls: their body code and their positions at t = 0
+            pts["body"] = np.full(n, getattr(b, "body", 0), np.int8)
+            pts["x0"] = pts["x"].copy()
         parts.append(pts)
         id_base += total
         counts["wall" if b.kind == WALL else "fluid"] += total
@@ -39,8 +42,9 @@ def initial_rows(comm, scheme, case) -> tuple[dict[str, np.ndarray], dict[str, i
     # equal-mass gas states give their masses; lattices of spacing dx have m = rho dx^d
     m = cat("m") if all("m" in p for p in parts) else rho * sch.dx**dim
     rows = {"id": cat("id"), "kind": cat("kind"), "x": cat("x"), "v": cat("v"), "m": m}
-    if "material" in sch.conserved:
-        rows["material"] = cat("material")
+    for f in ("material", "body", "x0"):
+        if f in sch.conserved:
+            rows[f] = cat(f)
     if "rho" in sch.conserved:  # integrated (continuity); under summation it is recomputed
         rows["rho"] = rho
     if sch.variable_h:  # gas: u from the EOS, and a first h from the lattice density

@@ -20,6 +20,7 @@ from .fields import WALL
 from .integrator import max_speed_and_acceleration, stable_dt
 from .kernels import get_kernel
 from .materials import material_table
+from .motion import MovingWalls, PrescribedMotion
 from .physics import gas
 from .reach import FixedReach, SmoothingLengthReach
 from .stages import (Continuity, CloseDensity, DensityAndSmoothingLength, DensitySummation, EquationOfState,
@@ -50,6 +51,7 @@ class Scheme:
     has_walls: bool
     advection: Advection            # hook: what the drift moves particles with (v, v~, + v_s)
     reach: object                   # hook: FixedReach, or SmoothingLengthReach for per-particle h
+    moving: MovingWalls | None = None  # hook: walls placed by their prescribed motion after each drift
     variable_h: bool = False        # per-particle h (the gas scheme): dt from the signal speed
     # rows of this kind never interact with each other (dummy wall particles): the neighbour
     # list leaves their pairs out
@@ -84,6 +86,8 @@ class Scheme:
     def describe(self) -> list[str]:
         lines = [f"kick: {', '.join(q for q, _ in self.kicks)} += dt/2 rate"]
         lines += self.advection.describe()
+        if self.moving is not None:
+            lines.append(self.moving.describe())
         lines += [f"predict: {p} = {q} + dt/2 {r}" for p, q, r in self.predict]
         lines += [
                  f"exchange: migrate, halo of {', '.join(self.halo_fields)}, cell list, neighbour list"]
@@ -172,6 +176,8 @@ def build_scheme(case: dict) -> Scheme:
     no_slip = ph["walls"]["slip"] == "no_slip"
     materials = material_table(case)
     c0 = float(materials.c0.max())  # the fastest sound: the CFL limit and the artificial viscosity
+    bodies = [b for b in builders if getattr(b, "motion", None) is not None]  # in body-code order
+    moving = MovingWalls([PrescribedMotion(b.motion, dim, 0.5 * (b.lo + b.hi)) for b in bodies]) if bodies else None
 
     stages: list[Stage] = []
     conserved = ["id", "kind", "x", "v", "m", "a"]
@@ -180,6 +186,9 @@ def build_scheme(case: dict) -> Scheme:
     if materials.several:
         fields.insert(2, "material")
         conserved.insert(2, "material")
+    if moving:  # placed before the exchange point, read after it: they travel with the particles
+        fields += ["body", "x0", "ab"]
+        conserved += ["body", "x0", "ab"]
     transport = "transport_velocity" in ph
     if transport:
         fields += ["vt", "at"]
@@ -201,7 +210,7 @@ def build_scheme(case: dict) -> Scheme:
         kicks.insert(1, ("rho", "drho"))
     stages.append(EquationOfState(eos, materials))
     if has_walls:
-        stages.append(WallState(kernel, h, eos, materials, gravity, no_slip))
+        stages.append(WallState(kernel, h, eos, materials, gravity, no_slip, moving is not None))
         fields.append("vw")
     if transport:
         volume = "rho"
@@ -227,11 +236,11 @@ def build_scheme(case: dict) -> Scheme:
                     nu=visc["nu"], cfl=case["time"]["cfl"], dt_fixed=case["time"]["dt"], fields=fields,
                     conserved=conserved, kicks=kicks, closes=closes, stages=stages, has_walls=has_walls,
                     advection=(TransportAdvection if transport else Advection)(shifting="shifting" in ph),
-                    reach=FixedReach(kernel.support(h)), builders=builders,
+                    reach=FixedReach(kernel.support(h)), moving=moving, builders=builders,
                     inert_kind=WALL if has_walls else None)
     # Whatever the step writes before the exchange point and reads after it must travel with
     # the particles through migration and re-sorting, or it would be read from the wrong rows.
-    before = {q for q, _ in kicks} | ({"vt"} if transport else set()) | {"x"}
+    before = {q for q, _ in kicks} | ({"vt"} if transport else set()) | {"x"} | ({"ab"} if moving else set())
     after = {f for st in stages for f in st.reads + st.gathers}
     stray = (before & after) - set(conserved)
     assert not stray, f"fields {sorted(stray)} cross the exchange point but are not conserved"

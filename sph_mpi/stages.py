@@ -158,24 +158,28 @@ class WallState(_KernelStage):
     reads = ("kind",)
     writes = ("p", "rho", "vw")
 
-    def __init__(self, kernel, h, eos, materials, gravity, no_slip):
+    def __init__(self, kernel, h, eos, materials, gravity, no_slip, moving=False):
         super().__init__(kernel, h)
         self.code = EOS_CODES[eos["type"]]
         self.gamma, self.pb = eos["gamma"], eos["background_pressure"]
         self.materials = materials
+        self.moving = bool(moving)  # walls with a prescribed acceleration a_w: p_w feels g - a_w
+        self.reads = ("kind", "ab") if moving else ("kind",)
         self.gathers = _with_material(("x", "v", "rho", "p", "kind"), materials)
         self.g = np.asarray(gravity, float)
         self.no_slip = bool(no_slip)
 
     def describe(self):
-        return f"wall_state (Adami 2012, {'no-slip' if self.no_slip else 'free-slip'})"
+        return (f"wall_state (Adami 2012, {'no-slip' if self.no_slip else 'free-slip'}"
+                + (", moving walls: g - a_w)" if self.moving else ")"))
 
     def run(self, s):
         st = s.state
         mt = self.materials
         ref = s.scratch.rows(0, st.n_total, 2) if mt.several else EMPTY.reshape(0, 2)
+        ab = st["ab"] if self.moving else EMPTY.reshape(0, len(self.g))
         wcsph.wall_state(st["x"], st["v"], st["rho"], st["p"], st["kind"], material_codes(s, mt), s.nl.half,
-                         *self.kargs, s.n, self.g, self.code, mt.rho0, mt.c0, self.gamma, self.pb, self.no_slip,
+                         *self.kargs, s.n, self.g, ab, self.code, mt.rho0, mt.c0, self.gamma, self.pb, self.no_slip,
                          st["vw"], ref)
 
 

@@ -1,12 +1,14 @@
 """One kick-drift-kick step: the scheme's stages between two half-kicks, with every exchange.
 
-    kick(dt/2) -> advection hook (v~ under the transport velocity) -> drift(dt) -> predict ->
+    kick(dt/2) -> advection hook (v~ under the transport velocity) -> drift(dt) -> prescribed
+    motion of moving walls -> predict ->
     exchange point: wrap periodic, [rebalance], migrate, [re-sort by cell], halo (the kept plan
     while it holds), cell list, neighbour list -> stages, with the halo refreshes the scheme
     planned -> kick(dt/2)
 
 The stepper owns the per-step machinery (neighbour list, cell grid, scratch, halo keeper); the
-scheme supplies what differs between schemes through its hooks (``advection``, ``reach``).
+scheme supplies what differs between schemes through its hooks (``advection``, ``reach``,
+``moving``).
 Physics never calls MPI: the only collectives here are the decomposition's and the agreements
 (a stage's status, the largest h) that every rank must share.
 """
@@ -58,12 +60,25 @@ class Stepper:
             st.owned(pred)[:] = st.owned(q)
             kick(st, [(pred, rate)], n, half_dt)
 
-    def first_half(self, dt: float) -> None:
-        """Kick, advect, drift and predict: the particles at the new time, before any exchange."""
+    def start(self, t: float) -> None:
+        """The state at the start, before the first evaluation of the rates: moving walls with
+        their velocity and acceleration at t, the advection hook formed, predictions = quantities."""
+        st, sch = self.state, self.scheme
+        if sch.moving is not None:
+            sch.moving.place(st, t)
+        sch.advection.prepare(st, st.n_owned, 0.0)
+        self.predict(0.0)
+
+    def first_half(self, dt: float, t_new: float) -> None:
+        """Kick, advect, drift, move the prescribed walls and predict: the particles at the new
+        time ``t_new``, before any exchange."""
         st, sch = self.state, self.scheme
         kick(st, sch.kicks, st.n_owned, 0.5 * dt)
         sch.advection.prepare(st, st.n_owned, 0.5 * dt)
-        self.halo.add_motion(sch.advection.drift(st, st.n_owned, dt))
+        moved = sch.advection.drift(st, st.n_owned, dt)
+        if sch.moving is not None:  # the bound covers every row: the farthest fluid or wall move
+            moved = max(moved, sch.moving.place(st, t_new))
+        self.halo.add_motion(moved)
         self.predict(0.5 * dt)
 
     def second_half(self, dt: float) -> None:

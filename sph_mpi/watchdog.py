@@ -134,7 +134,8 @@ class Watchdog:
         self.rho_lo, self.rho_hi = (-np.inf, np.inf) if b is None else (b[0] * rho0.min(), b[1] * rho0.max())
         self.dom_lo = np.where(domain.periodic, -np.inf, domain.lo)
         self.dom_hi = np.where(domain.periodic, np.inf, domain.hi)
-        walls = [bld for bld in scheme.builders if hasattr(bld, "outer_lo")]
+        # the boxes of walls at rest (a moving wall's box moves: it is not checked)
+        walls = [bld for bld in scheme.builders if hasattr(bld, "outer_lo") and bld.motion is None]
         dim = case["dim"]
         half = 0.5 * scheme.dx
         self.wall_in = (np.array([np.where(bld.outer_lo < bld.lo, bld.lo - half, bld.lo) for bld in walls]).reshape(-1, dim),

@@ -224,15 +224,20 @@ def density_from_pressure(eos, p, rho0, c0, gamma, p_background):
 
 
 @njit(inline="always")
-def _wall_pair(x, v, rho, p, w, f, code, dim, inv_h, gravity):
-    """The terms a fluid row f adds to the sums of a wall row w: W, (p_f + rho_f g . r_wf) W,
-    v_f W (the common factor sigma_d / h^d cancels in the ratios)."""
+def _wall_pair(x, v, rho, p, w, f, code, dim, inv_h, gravity, ab):
+    """The terms a fluid row f adds to the sums of a wall row w: W, (p_f + rho_f (g - a_w) . r_wf) W,
+    v_f W (the common factor sigma_d / h^d cancels in the ratios); a_w the wall row's prescribed
+    acceleration (``ab``: empty for walls at rest)."""
     r2 = 0.0
     gr = 0.0
+    moving = ab.shape[0] > 0
     for d in range(dim):
         dx = x[w, d] - x[f, d]
         r2 += dx * dx
-        gr += gravity[d] * dx
+        if moving:
+            gr += (gravity[d] - ab[w, d]) * dx
+        else:
+            gr += gravity[d] * dx
     wt = shape(code, dim, np.sqrt(r2) * inv_h)
     return (wt, (p[f] + rho[f] * gr) * wt, v[f, 0] * wt, (v[f, 1] * wt if dim > 1 else 0.0),
             (v[f, 2] * wt if dim > 2 else 0.0))
@@ -259,11 +264,12 @@ def _add_wall_reference(ref, mat, rho0_t, c0_t, w, f, sw):
 
 
 @njit(inline="always")
-def _wall_state(x, v, rho, p, kind, mat, half, code, dim, sigma, h, n, gravity,
+def _wall_state(x, v, rho, p, kind, mat, half, code, dim, sigma, h, n, gravity, ab,
                 eos, rho0_t, c0_t, gamma, p_background, no_slip, vw, ref):
     """Pressure, density and viscous velocity of wall rows (Adami, Hu & Adams 2012, eq. 27-28).
 
-        p_w = (sum_f p_f W_wf + g . sum_f rho_f r_wf W_wf) / sum_f W_wf     (static walls)
+        p_w = (sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf) / sum_f W_wf
+                                        (a_w: ``ab``, a moving wall's acceleration; empty: at rest)
         rho_w = EOS^-1(p_w)
         v_w = 2 v_wall - sum_f v_f W_wf / sum_f W_wf   (no-slip), or v_wall (free-slip)
 
@@ -294,7 +300,7 @@ def _wall_state(x, v, rho, p, kind, mat, half, code, dim, sigma, h, n, gravity,
             for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
                 j = nbr[k]
                 if kind[j] == WALL:
-                    sw, sp, s0, s1, s2 = _wall_pair(x, v, rho, p, j, i, code, dim, inv_h, gravity)
+                    sw, sp, s0, s1, s2 = _wall_pair(x, v, rho, p, j, i, code, dim, inv_h, gravity, ab)
                     _add_wall_terms(rho, p, vw, j, dim, sw, sp, s0, s1, s2)
                     _add_wall_reference(ref, mat, rho0_t, c0_t, j, i, sw)
     for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
@@ -310,7 +316,7 @@ def _wall_state(x, v, rho, p, kind, mat, half, code, dim, sigma, h, n, gravity,
                 for k in range(start[q], start[q + 1]):
                     j = nbr[k]
                     if kind[j] == FLUID:
-                        sw, sp, s0, s1, s2 = _wall_pair(x, v, rho, p, i, j, code, dim, inv_h, gravity)
+                        sw, sp, s0, s1, s2 = _wall_pair(x, v, rho, p, i, j, code, dim, inv_h, gravity, ab)
                         aw += sw
                         ap += sp
                         a0 += s0
@@ -328,7 +334,7 @@ def _wall_state(x, v, rho, p, kind, mat, half, code, dim, sigma, h, n, gravity,
                 for k in range(start[q], later_split(start, nbr, pos, q, b)):
                     j = nbr[k]
                     if kind[j] == WALL:
-                        sw, sp, s0, s1, s2 = _wall_pair(x, v, rho, p, j, i, code, dim, inv_h, gravity)
+                        sw, sp, s0, s1, s2 = _wall_pair(x, v, rho, p, j, i, code, dim, inv_h, gravity, ab)
                         _add_wall_terms(rho, p, vw, j, dim, sw, sp, s0, s1, s2)
                         _add_wall_reference(ref, mat, rho0_t, c0_t, j, i, sw)
     for i in prange(n):
@@ -514,9 +520,9 @@ def _continuity_variant(dim):
 
 def _wall_state_variant(dim):
     @njit(cache=True, parallel=True)
-    def wall_state_d(x, v, rho, p, kind, mat, half, code, sigma, h, n, gravity, eos, rho0_t, c0_t, gamma,
+    def wall_state_d(x, v, rho, p, kind, mat, half, code, sigma, h, n, gravity, ab, eos, rho0_t, c0_t, gamma,
                      p_background, no_slip, vw, ref):
-        _wall_state(x, v, rho, p, kind, mat, half, code, dim, sigma, h, n, gravity, eos, rho0_t, c0_t, gamma,
+        _wall_state(x, v, rho, p, kind, mat, half, code, dim, sigma, h, n, gravity, ab, eos, rho0_t, c0_t, gamma,
                     p_background, no_slip, vw, ref)
     return wall_state_d
 

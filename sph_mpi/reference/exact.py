@@ -53,3 +53,23 @@ def layered_hydrostatic_pressure(y: np.ndarray, layers, g: float) -> np.ndarray:
     for lo, hi, rho0 in layers:
         p += rho0 * g * np.clip(hi - np.maximum(y, lo), 0.0, None)
     return p
+
+
+def wavenumber(omega: float, depth: float, g: float = 9.81) -> float:
+    """k of linear water waves, omega^2 = g k tanh(k d), by Newton's method from the deep-water k."""
+    k = omega * omega / g
+    for _ in range(50):
+        f = g * k * np.tanh(k * depth) - omega * omega
+        df = g * np.tanh(k * depth) + g * k * depth / np.cosh(k * depth) ** 2
+        step = f / df
+        k -= step
+        if abs(step) < 1e-14 * k:
+            break
+    return float(k)
+
+
+def biesel_height_over_stroke(k: float, depth: float) -> float:
+    """Linear piston wavemaker theory (Biesel & Suquet 1951; Dean & Dalrymple 1991, eq. 6.19):
+    the progressive wave's height over the piston's stroke, H / S = 2 (cosh 2kd - 1) / (sinh 2kd + 2kd)."""
+    kd2 = 2.0 * k * depth
+    return float(2.0 * (np.cosh(kd2) - 1.0) / (np.sinh(kd2) + kd2))

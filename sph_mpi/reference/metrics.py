@@ -251,6 +251,56 @@ def cavity(case, run_dir) -> dict:
             "points": int(len(err)), "snapshots_averaged": len(use), "time": last.time}
 
 
+def wavemaker(case, run_dir) -> dict:
+    """A piston wavemaker against linear theory (Biesel): the wave height at the gauge, from the
+    free-surface elevation eta(t) there (the highest fluid particle within dx of it) in the
+    snapshots of the last ``reference.average_over`` seconds, fitted with a cos(omega t) +
+    b sin(omega t) + c at the piston's omega: H = 2 sqrt(a^2 + b^2). Compared with
+    H / S = 2 (cosh 2kd - 1) / (sinh 2kd + 2kd), S the stroke (twice the amplitude), k from the
+    linear dispersion relation omega^2 = g k tanh(kd). Also the simulated wave's own k, from the
+    phase of the same fit at 7 gauges over the 0.75 m before the gauge, and Biesel at that k: the
+    wavemaker's transfer apart from the scheme's dispersion."""
+    piston = next(b for b in case["particles"] if b["type"] == "walls" and "motion" in b)
+    mo = piston["motion"]
+    stroke, omega = 2.0 * abs(mo["amplitude"][0]), 2.0 * np.pi / mo["period"]
+    blk = _fluid_block(case)
+    depth = blk["hi"][-1] - blk["lo"][-1]
+    dx = case["length"] / case["resolution"]
+    x_gauge = piston["lo"][0] + case["reference"]["gauge"]
+    gauges = x_gauge - np.arange(6, -1, -1) * 0.125  # the last one is the gauge itself
+    files = snapshots(run_dir)
+    last = read_snapshot(files[-1])
+    window = case["reference"]["average_over"]
+    t, eta = [], []
+    for fn in files:
+        s = read_snapshot(fn, fields=["position", "kind"])
+        if s.time < last.time - window * (1 + 1e-9):
+            continue
+        x = s.fields["position"][s.fields["kind"] == 0]
+        t.append(s.time)
+        eta.append([x[np.abs(x[:, 0] - xg) < dx, -1].max() for xg in gauges])
+    t, eta = np.array(t), np.array(eta)
+    if len(t) < 20 or t[-1] - t[0] < 2.0 * np.pi / omega:
+        raise ValueError(f"the wave gauge needs a period of snapshots at least: {len(t)} snapshots "
+                         "(output.every, output.start, reference.average_over)")
+    basis = np.stack([np.cos(omega * t), np.sin(omega * t), np.ones_like(t)], axis=1)
+    coef, *_ = np.linalg.lstsq(basis, eta, rcond=None)
+    heights = 2.0 * np.hypot(coef[0], coef[1])
+    phase = np.unwrap(np.arctan2(coef[1], coef[0]))  # eta ~ cos(omega t - k x): the phase grows with x
+    k_measured = float(np.polyfit(gauges, phase, 1)[0])
+    g = float(np.linalg.norm(case["physics"]["gravity"]))
+    k = exact.wavenumber(omega, depth, g)
+    theory = exact.biesel_height_over_stroke(k, depth)
+    ratio = float(heights[-1] / stroke)
+    residual = float(np.sqrt(np.mean((basis @ coef[:, -1] - eta[:, -1]) ** 2)))
+    at_own_k = exact.biesel_height_over_stroke(k_measured, depth)
+    return {"height_over_stroke": ratio, "biesel": theory, "error_height": ratio / theory - 1.0, "kd": k * depth,
+            "k_measured_over_k": k_measured / k, "biesel_at_measured_k": at_own_k,
+            "error_height_at_measured_k": ratio / at_own_k - 1.0, "wave_height": float(heights[-1]),
+            "fit_residual_over_height": residual / float(heights[-1]), "snapshots": len(t),
+            "window": [float(t[0]), float(t[-1])]}
+
+
 def load_table(name: str) -> np.ndarray:
     return np.loadtxt(DATA / name, delimiter=",", comments="#", skiprows=3 if "martin" in name else 2)
 
@@ -421,7 +471,7 @@ def noh(case, run_dir) -> dict:
 
 METRICS = {"hydrostatic": hydrostatic, "hydrostatic_layers": hydrostatic_layers, "taylor_green": taylor_green,
            "poiseuille": poiseuille, "martin_moyce": martin_moyce, "couette": couette, "standing_wave": standing_wave,
-           "riemann": riemann, "sedov": sedov, "noh": noh, "cavity": cavity}
+           "riemann": riemann, "sedov": sedov, "noh": noh, "cavity": cavity, "wavemaker": wavemaker}
 
 
 def evaluate(case: dict, run_dir) -> dict | None:

@@ -21,6 +21,7 @@ ONE_OF_EACH = {
     "shifting": ["drop_impact_2d", "--set", "physics.shifting={}"],
     "gas": ["sedov_2d", "--set", "resolution=30"],               # adaptive h, energy equation
     "materials": ["two_layer_tank_2d"],                          # material codes gathered, multiphase forms
+    "moving_walls": ["wave_maker_2d", "--set", "resolution=8"],  # a prescribed piston: a_w read by the walls
 }
 
 

@@ -2,6 +2,7 @@
 while no row has moved HALO_SKIN radius, and the driver's bound on that motion holds."""
 
 import numpy as np
+import pytest
 from mpi4py import MPI
 
 from sph_mpi.case import load_case
@@ -30,11 +31,21 @@ def test_a_plan_with_a_skin_covers_rows_moved_less_than_the_skin():
     assert len(kept) > len(needed)  # the skin does select more
 
 
-def test_the_motion_bound_covers_every_row_between_plans(monkeypatch):
-    """The sum of each step's max |v| dt (shifting's too) bounds how far any row has moved since
-    the plan in use was built; a kept plan was built within HALO_SKIN radius of motion."""
-    case = load_case("dam_break_2d", ["resolution=12", "output.every=null",
-                                      "physics.shifting.coefficient=2.0"])
+BOUND_CASES = {
+    "shifting": ("dam_break_2d", ["resolution=12", "physics.shifting.coefficient=2.0"]),
+    # a piston moved by its prescribed motion: its rows count in the bound like the fluid's
+    "moving_walls": ("wave_maker_2d", ["resolution=8", "particles.2.motion.period=0.2",
+                                       "particles.2.motion.ramp=0", "particles.2.motion.amplitude=[0.05, 0.0]"]),
+}
+
+
+@pytest.mark.parametrize("name", list(BOUND_CASES))
+def test_the_motion_bound_covers_every_row_between_plans(name):
+    """The sum of each step's max |v| dt (shifting's too, and the farthest a prescribed motion
+    moved a wall) bounds how far any row has moved since the plan in use was built; a kept plan
+    was built within HALO_SKIN radius of motion."""
+    case_name, sets = BOUND_CASES[name]
+    case = load_case(case_name, sets + ["output.every=null"])
     sim = Simulation(case, MPI.COMM_WORLD, None)
     sim.initialise()  # its plan sees the initial positions
     at_plan = dict(zip(sim.state.owned("id").tolist(), sim.state.owned("x").copy()))
@@ -53,3 +64,8 @@ def test_the_motion_bound_covers_every_row_between_plans(monkeypatch):
         assert moved <= sim.stepper.halo.moved * (1 + 1e-12), (sim.step, moved, sim.stepper.halo.moved)
         assert sim.stepper.halo.moved <= HALO_SKIN * sim.stepper.halo.radius
     assert kept > 60
+    if name == "moving_walls":  # and the piston did move: by up to its amplitude, every step a little
+        st = sim.state
+        piston = st.owned("body") == 1
+        shift = np.abs(st.owned("x")[piston] - st.owned("x0")[piston]).max()
+        assert piston.any() and 0.0 < shift <= 0.05 + 1e-12, shift

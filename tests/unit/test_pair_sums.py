@@ -28,7 +28,8 @@ def cloud(n=500, walls=120, seed=0):
                 rho=1000.0 + 5 * rng.normal(size=N), p=100.0 * rng.normal(size=N),
                 vw=rng.normal(size=(N, 2)), ids=np.arange(N, dtype=np.int64),
                 h=H * (0.8 + 0.2 * rng.random(N)), omega=1.0 + 0.1 * rng.random(N), alpha=rng.random(N),
-                material=np.where(kind == WALL, 0, rng.integers(0, 3, N)).astype(np.int8))
+                material=np.where(kind == WALL, 0, rng.integers(0, 3, N)).astype(np.int8),
+                ab=rng.normal(size=(N, 2)))
 
 
 def half_list(c, k, slabs=1):
@@ -80,10 +81,10 @@ def _density(c, nl, k):
     return {"rho": rho}
 
 
-def _wall_state(c, nl, k, mat=ONE, c0=C0, rho0=RHO0):
+def _wall_state(c, nl, k, mat=ONE, c0=C0, rho0=RHO0, ab=np.zeros((0, 2))):
     rho, p, vw = c["rho"].copy(), c["p"].copy(), np.zeros_like(c["x"])
     ref = np.zeros((len(rho), 2)) if len(mat) else np.zeros((0, 2))
-    wcsph.wall_state(c["x"], c["v"], rho, p, c["kind"], mat, nl.half, k.code, 2, k.sigma, H, len(rho), G,
+    wcsph.wall_state(c["x"], c["v"], rho, p, c["kind"], mat, nl.half, k.code, 2, k.sigma, H, len(rho), G, ab,
                      wcsph.EOS_TAIT, rho0, c0, 7.0, 0.0, True, vw, ref)
     wall = c["kind"] == WALL
     return {"p": np.where(wall, p, 0.0), "rho": np.where(wall, rho, 0.0), "vw": np.where(wall[:, None], vw, 0.0)}
@@ -91,6 +92,10 @@ def _wall_state(c, nl, k, mat=ONE, c0=C0, rho0=RHO0):
 
 def _wall_state_materials(c, nl, k):
     return _wall_state(c, nl, k, c["material"], C0S, RHO0S)
+
+
+def _wall_state_moving(c, nl, k):
+    return _wall_state(c, nl, k, ab=c["ab"])
 
 
 def _tvf(c, nl, k, subtract=True):
@@ -132,14 +137,15 @@ def _gas(c, nl, k):
 KERNELS = {"momentum": _momentum, "momentum_multiphase": _momentum_multiphase, "continuity": _continuity, "density_summation": _density,
            "wall_state": _wall_state, "momentum_tvf": _tvf, "number_density": _number_density,
            "shifting": _shifting, "gas_forces": _gas, "continuity_materials": _continuity_materials,
-           "wall_state_materials": _wall_state_materials}
+           "wall_state_materials": _wall_state_materials, "wall_state_moving": _wall_state_moving}
 
 
 # the pair kernels each entry of KERNELS runs (momentum_tvf's also computes the neighbour mean)
 COVERS = {"momentum": {"momentum"}, "momentum_multiphase": {"momentum"}, "continuity": {"continuity"}, "density_summation": {"density_summation"},
           "wall_state": {"wall_state"}, "momentum_tvf": {"momentum_tvf", "neighbour_mean_pressure"},
           "number_density": {"number_density"}, "shifting": {"shifting_velocity"}, "gas_forces": {"gas_forces"},
-          "continuity_materials": {"continuity"}, "wall_state_materials": {"wall_state"}}
+          "continuity_materials": {"continuity"}, "wall_state_materials": {"wall_state"},
+          "wall_state_moving": {"wall_state"}}
 
 
 def pair_kernels():
@@ -195,6 +201,21 @@ def test_wall_state_matches_brute_force():
     np.testing.assert_allclose(out["rho"][wall], 1000.0 * np.maximum(1 + pw / B, 1e-6) ** (1 / 7), rtol=1e-12)
     vf = (wf[..., None] * c["v"][None, :, :]).sum(axis=1)[wall] / sw[wall, None]
     np.testing.assert_allclose(out["vw"][wall], 2 * c["v"][wall] - vf, rtol=1e-10, atol=1e-10)
+
+
+def test_moving_wall_state_feels_g_minus_the_wall_acceleration():
+    """Adami 2012 eq. 27 for an accelerating wall: the extrapolated pressure uses g - a_w."""
+    k = get_kernel("wendland_c2", 2)
+    c = cloud()
+    out = _wall_state_moving(c, half_list(c, k, 3), k)
+    rij, r, w, _ = brute(c["x"], k)
+    wf = np.where((c["kind"] == FLUID)[None, :], w, 0.0)
+    sw = wf.sum(axis=1)
+    geff = G[None, :] - c["ab"]  # per wall row
+    sp = (wf * (c["p"][None, :] + c["rho"][None, :] * (rij * geff[:, None, :]).sum(axis=2))).sum(axis=1)
+    wall = (c["kind"] == WALL) & (sw > 0)
+    pw = sp[wall] / sw[wall]
+    np.testing.assert_allclose(out["p"][wall], pw, rtol=1e-10, atol=1e-9 * np.abs(pw).max())
 
 
 @pytest.mark.parametrize("subtract", [False, True])

@@ -165,15 +165,17 @@ def test_wall_state_extrapolates_hydrostatic_pressure():
     nl = NeighbourList().build(CellGrid(np.array([-1.0, -1.0]), k.support(h), x, np.arange(len(x))), x, 1,
                                radius=k.support(h))
     wcsph.wall_state(x, v, rho, p, kind, np.zeros(0, np.int8), nl.half, k.code, 2, k.sigma, h, 1, g,
-                     wcsph.EOS_LINEAR, np.array([1000.0]), np.array([20.0]), 7.0, 0.0, True, vw, np.zeros((0, 2)))
+                     np.zeros((0, 2)), wcsph.EOS_LINEAR, np.array([1000.0]), np.array([20.0]), 7.0, 0.0, True, vw,
+                     np.zeros((0, 2)))
     assert abs(p[0] - 1000.0 * 9.81 * (0.1 + dx / 2)) < 1e-9 * p[0]
     assert abs(rho[0] - (1000.0 + p[0] / 400.0)) < 1e-9
     # several materials: a wall under a column of material 1 takes material 1's EOS
     mat = np.concatenate([[0], np.ones(len(fluid), np.int8)]).astype(np.int8)
     rho[:] = 500.0
     p[1:] = 500.0 * 9.81 * (0.1 - fluid[:, 1])
-    wcsph.wall_state(x, v, rho, p, kind, mat, nl.half, k.code, 2, k.sigma, h, 1, g, wcsph.EOS_LINEAR,
-                     np.array([1000.0, 500.0]), np.array([20.0, 30.0]), 7.0, 0.0, True, vw, np.zeros((len(x), 2)))
+    wcsph.wall_state(x, v, rho, p, kind, mat, nl.half, k.code, 2, k.sigma, h, 1, g, np.zeros((0, 2)),
+                     wcsph.EOS_LINEAR, np.array([1000.0, 500.0]), np.array([20.0, 30.0]), 7.0, 0.0, True, vw,
+                     np.zeros((len(x), 2)))
     assert abs(p[0] - 500.0 * 9.81 * (0.1 + dx / 2)) < 1e-9 * p[0]
     assert abs(rho[0] - (500.0 + p[0] / 900.0)) < 1e-9
 

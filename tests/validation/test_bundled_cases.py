@@ -129,3 +129,28 @@ def test_standing_wave_period_against_the_dispersion_relation(tmp_path):
     err = evaluate(case, out)
     assert err["modal_amplitude"] > 0.5 * case["particles"][0]["surface_wave"]["amplitude"], err  # it sloshes
     assert err["error_period"] <= 0.06, err
+
+
+def test_wave_maker_against_linear_wavemaker_theory(tmp_path):
+    """A piston wavemaker (kd = 1.53, stroke 0.04 m in 0.5 m of water), the wave height 1.5 m from
+    the piston against Biesel's H / S = 1.417: measured 1.249, -11.9 % (-12.7 % at resolution 30:
+    it does not converge). The simulated wave's k is 0.889 of linear theory's (the scheme's
+    gravity waves run fast, as the standing wave's period is short); at that k Biesel gives
+    1.292, and the height is -3.4 % from it. Thresholds at about twice those: a regression
+    shows; the issue's 5 % is not met (docs: the closing note)."""
+    case, out = run_case(tmp_path, "wave_maker_2d", timeout=900)
+    err = evaluate(case, out)
+    assert abs(err["error_height"]) <= 0.24, err
+    assert abs(err["error_height_at_measured_k"]) <= 0.07, err
+    assert 0.8 <= err["k_measured_over_k"] <= 1.0, err
+    assert err["fit_residual_over_height"] <= 0.05, err  # a clean sinusoid at the piston's period
+
+
+def test_lid_driven_cavity_against_ghia_at_re_100(tmp_path):
+    """Centreline velocities at Ghia, Ghia & Shin's 30 interior points, t U / L = 18..20 averaged:
+    largest difference <= 2.5 % of U (measured 1.26 %), RMS <= 0.8 % (measured 0.40 %)."""
+    case, out = run_case(tmp_path, "lid_driven_cavity_2d", timeout=900)
+    err = evaluate(case, out)
+    assert err["points"] == 30 and err["snapshots_averaged"] >= 20, err
+    assert err["error_max"] <= 0.025, err
+    assert err["error_rms"] <= 0.008, err
