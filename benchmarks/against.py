@@ -9,8 +9,8 @@ process then imports either this tree's ``sph_mpi`` (the editable install) or RE
 
 ``--bitwise`` runs every bundled case (``--steps`` steps on one rank, default resolution) under
 both and compares every field of the final state, rows sorted by id: equal means equal bits.
-``--throughput`` alternates ``benchmarks/throughput.py`` under the two trees ``--rounds`` times
-(so both see the same machine load) and prints each best figure and their ratio.
+``--throughput`` alternates each tree's own ``benchmarks/throughput.py`` ``--rounds`` times (so
+both see the same machine load) and prints each best figure and their ratio.
 Not a test: it reports, it asserts nothing on time.
 """
 
@@ -99,16 +99,27 @@ def bitwise(site: Path, tmp: Path, steps: int, cases: list[str]) -> int:
 
 def throughput(site: Path, tmp: Path, rounds: int, extra: list[str]) -> int:
     best = {"this": 0.0, "rev": 0.0}
+    stages = {"this": {}, "rev": {}}  # each stage's least time per step over the rounds
     for r in range(rounds):
         for label, where, cache in (("this", "", ROOT / ".numba_cache"), ("rev", str(site), tmp / "cache")):
             out = tmp / f"tp_{label}_{r}.json"
-            run_under(where, str(ROOT / "benchmarks" / "throughput.py"), *extra, "--json", str(out),
+            # each tree's own benchmark script: it may use what only its own package has
+            tree = ROOT if label == "this" else site.parent / "src"
+            run_under(where, str(tree / "benchmarks" / "throughput.py"), *extra, "--json", str(out),
                       cache=str(cache))
             rows = json.loads(out.read_text())
-            rate = (rows[0] if isinstance(rows, list) else rows)["particle_steps_per_second"]
+            row = rows[0] if isinstance(rows, list) else rows
+            rate = row["particle_steps_per_second"]
             best[label] = max(best[label], rate)
+            for k, v in row["stage_seconds_per_step"].items():
+                stages[label][k] = min(stages[label].get(k, v), v)
             print(f"round {r + 1} {label:4s} {rate:.4g} particle-steps/s")
     print(f"best: this tree {best['this']:.4g}, revision {best['rev']:.4g}; ratio {best['this'] / best['rev']:.3f}")
+    print("least ms per step by stage:      this      rev")
+    for k in sorted(set(stages["this"]) | set(stages["rev"]), key=lambda k: -stages["rev"].get(k, 0.0)):
+        if k != "setup":
+            a, b = stages["this"].get(k, float("nan")), stages["rev"].get(k, float("nan"))
+            print(f"  {k:28s} {1e3 * a:8.3f} {1e3 * b:8.3f}")
     return 0
 
 

@@ -315,3 +315,75 @@ class HaloPlan:
                 reqs.append(comm.Isend([packed[lo:hi], (hi - lo) * w, t], dest=r, tag=_TAG_HALO))
         if reqs:
             MPI.Request.Waitall(reqs)
+
+    def restricted(self, rows: np.ndarray) -> "RestrictedExchange":
+        """The same plan for a subset of rows only: ``rows`` marks, over owned and ghost rows
+        alike, the rows to refresh (a property each ghost shares with its owner row, such as a
+        particle's kind). Build it once per plan and replay it like the plan."""
+        return RestrictedExchange(self, rows)
+
+
+class RestrictedExchange:
+    """A halo plan replayed for the marked rows only: fewer bytes when a stage changed some rows
+    (its ghosts elsewhere keep their values, current already).
+
+    Sender and receiver agree on every message without talking: each ghost row carries the mark
+    of the row it copies, so of the rows a plan sends to a peer, the marked ones are exactly the
+    marked ghost rows that peer receives from this rank, in the same order.
+    """
+
+    def __init__(self, plan: HaloPlan, rows: np.ndarray):
+        self.plan = plan
+        n0 = plan.n_owned
+        keep_self = np.flatnonzero(rows[n0:n0 + len(plan.self_rows)])  # the images' own marks
+        self.self_rows, self.self_slots = plan.self_rows[keep_self], n0 + keep_self
+        self.self_shift = plan.self_shift[keep_self] if len(plan.self_shift) else plan.self_shift
+        self._send, self._recv = [], []
+        send_keep = rows[plan.send_rows] if len(plan.send_rows) else np.zeros(0, bool)
+        parts, at = [], 0
+        for r, lo, hi in plan._send:  # each peer's marked rows, packed one peer after the other
+            sel = lo + np.flatnonzero(send_keep[lo:hi])
+            self._send.append((r, at, at + len(sel)))
+            parts.append(sel)
+            at += len(sel)
+        picked = np.concatenate(parts) if parts else np.zeros(0, np.int64)
+        self.send_rows = plan.send_rows[picked]
+        self.send_shift = plan.send_shift[picked] if plan.send_shift is not None else None
+        for r, lo, hi in plan._recv:  # the marked ghost rows each peer fills, in its order
+            self._recv.append((r, lo + np.flatnonzero(rows[lo:hi])))
+        self.recv_slots = np.concatenate([s for _, s in self._recv]) if self._recv else np.zeros(0, np.int64)
+
+    @property
+    def n_rows(self) -> int:
+        """Ghost rows this exchange refreshes."""
+        return int(len(self.self_slots) + len(self.recv_slots))
+
+    def exchange(self, arrays: dict[str, np.ndarray], shifted: str | None = None) -> None:
+        """Fill the marked ghost rows of every array from their owners (in place)."""
+        plan, comm = self.plan, self.plan.comm
+        reqs, landing = [], []
+        for k, a in arrays.items():
+            if len(self.self_rows):
+                a[self.self_slots] = a[self.self_rows]
+                if k == shifted:
+                    a[self.self_slots] += self.self_shift
+            if not plan.peers:
+                continue
+            t, w = _mpi_type(a), _row_width(a)
+            inbox = plan.buffers.array(f"restricted in {k}", len(self.recv_slots), a.dtype, a.shape[1:])
+            at = 0
+            for r, slots in self._recv:
+                if len(slots):
+                    reqs.append(comm.Irecv([inbox[at:at + len(slots)], len(slots) * w, t], source=r, tag=_TAG_HALO))
+                at += len(slots)
+            packed = plan.buffers.gather(f"restricted out {k}", a, self.send_rows)
+            if k == shifted and self.send_shift is not None:
+                packed += self.send_shift
+            for r, lo, hi in self._send:
+                if hi > lo:
+                    reqs.append(comm.Isend([packed[lo:hi], (hi - lo) * w, t], dest=r, tag=_TAG_HALO))
+            landing.append((a, inbox))
+        if reqs:
+            MPI.Request.Waitall(reqs)
+        for a, inbox in landing:
+            a[self.recv_slots] = inbox

@@ -63,7 +63,7 @@ class Scheme:
     predict: list = field(default_factory=list)
     builders: list = field(default_factory=list)
     halo_fields: list[str] = field(default_factory=list)   # sent at the exchange point
-    program: list = field(default_factory=list)            # ("halo", fields) | ("stage", Stage, on_ghosts)
+    program: list = field(default_factory=list)            # plan_exchanges: ("halo", ...) | ("stage", ...)
     output_fields: list[str] = field(default_factory=list)
 
     @cached_property
@@ -93,7 +93,8 @@ class Scheme:
                  f"exchange: migrate, halo of {', '.join(self.halo_fields)}, cell list, neighbour list"]
         for item in self.program:
             if item[0] == "halo":
-                lines.append(f"halo refresh: {', '.join(item[1])}")
+                only = "" if item[2] is None else f" (rows of kind {item[2]} only: the others are current)"
+                lines.append(f"halo refresh: {', '.join(item[1])}{only}")
             else:
                 lines.append(item[1].describe() + (" [owned and ghost rows]" if item[2] else ""))
         lines.append(f"kick: {', '.join(q for q, _ in self.closes)} += dt/2 rate")
@@ -112,7 +113,13 @@ def plan_exchanges(stages: list[Stage], always: tuple = ("x", "id", "kind")):
     A field is current on ghost rows from the exchange point until a stage writes it (stages
     write owned rows only). Before a stage that gathers a stale field, a refresh is inserted;
     a per-row stage whose reads are all current on ghosts runs on ghost rows too, so its
-    outputs stay current without an exchange.
+    outputs stay current without an exchange. A stage that writes the rows of one kind only
+    (``writes_kind``, as the wall state writes wall rows) leaves the other ghost rows of its
+    fields current: their refresh is restricted to that kind (a typed exchange), unless another
+    stage has written them since.
+
+    Program items: ("halo", fields, kind or None for every row) and
+    ("stage", stage, on_ghosts, the fields current on ghosts as it runs).
     """
     written, initial = set(), list(always)
     for st in stages:
@@ -121,18 +128,31 @@ def plan_exchanges(stages: list[Stage], always: tuple = ("x", "id", "kind")):
             if f not in written and f not in initial:
                 initial.append(f)
         written |= set(st.writes)
+    # a field only stages of one kind write (the walls' vw) has no value on other rows to keep current
+    writer_kinds: dict[str, set] = {}
+    for st in stages:
+        for f in st.writes:
+            writer_kinds.setdefault(f, set()).add(st.writes_kind)
     fresh = set(initial)
+    stale_kind: dict[str, int | None] = {}  # a stale field: the one kind of rows written since, or None: any
     program = []
     for st in stages:
         stale = [f for f in st.gathers if f not in fresh]
         if stale:
-            program.append(("halo", stale))
+            kinds = {stale_kind.get(f) for f in stale}
+            kind = kinds.pop() if len(kinds) == 1 else None
+            program.append(("halo", stale, kind))
             fresh |= set(stale)
         on_ghosts = st.per_row and all(f in fresh for f in st.reads)
         program.append(("stage", st, on_ghosts, frozenset(fresh)))  # what ghosts hold current values of
         if on_ghosts:
             fresh |= set(st.writes)
         else:
+            for f in st.writes:
+                # written on rows of one kind: stale there only, if it was current everywhere else
+                one_kind = st.writes_kind is not None and (f in fresh or stale_kind.get(f) == st.writes_kind
+                                                           or writer_kinds[f] == {st.writes_kind})
+                stale_kind[f] = st.writes_kind if one_kind else None
             fresh -= set(st.writes)
     return initial, program
 

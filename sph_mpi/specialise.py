@@ -14,9 +14,13 @@ from functools import wraps
 import numpy as np
 
 
-def by_dimension(body, make_variant, dim_position: int):
+def by_dimension(body, make_variant, dim_position: int, flag=None):
     """``make_variant(dim)`` builds the jitted wrapper that calls ``body`` with that constant dim;
-    the returned dispatcher takes ``body``'s arguments, ``dim`` at ``dim_position``."""
+    the returned dispatcher takes ``body``'s arguments, ``dim`` at ``dim_position``.
+
+    ``flag(args) -> bool``, when given, is a second constant: ``make_variant(dim, flag)``. A
+    kernel with a rarely used path (several materials, a multiphase pressure term) is then
+    compiled without it for the common case, instead of testing for it at every pair."""
     variants = {}
 
     @wraps(body.py_func if hasattr(body, "py_func") else body)
@@ -25,9 +29,10 @@ def by_dimension(body, make_variant, dim_position: int):
         if not isinstance(dim, (int, np.integer)) or dim not in (1, 2, 3):
             raise TypeError(f"{dispatch.__name__}: argument {dim_position} must be the dimension 1, 2 or 3, "
                             f"not {dim!r}")
-        k = variants.get(dim)
+        key = dim if flag is None else (dim, bool(flag(args)))
+        k = variants.get(key)
         if k is None:
-            k = variants[dim] = make_variant(dim)
+            k = variants[key] = make_variant(dim) if flag is None else make_variant(*key)
         return k(*args[:dim_position], *args[dim_position + 1:])
 
     dispatch.variants = variants

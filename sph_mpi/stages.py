@@ -16,9 +16,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import operators
-from .fields import tensor_index
+from .fields import WALL, tensor_index
 from .integrator import kick_scalar
-from .physics import gas, shifting, tvf, wcsph
+from .physics import gas, shifting, tvf, walls, wcsph
 from .scratch import Scratch
 
 EOS_CODES = {"linear": wcsph.EOS_LINEAR, "tait": wcsph.EOS_TAIT}
@@ -56,6 +56,7 @@ class Stage:
     gathers: tuple = ()
     writes: tuple = ()
     per_row = False  # a pure per-row map: may run on ghost rows when its reads are current there
+    writes_kind = None  # a kind code: the stage writes the rows of that kind only (a typed refresh after it)
     reports = False  # run() leaves a status (status()) that the driver must agree on over all ranks
 
     def describe(self) -> str:
@@ -157,6 +158,7 @@ class WallState(_KernelStage):
     name = "wall_state"
     reads = ("kind",)
     writes = ("p", "rho", "vw")
+    writes_kind = WALL  # the fluid rows' p and rho stay as they were
 
     def __init__(self, kernel, h, eos, materials, gravity, no_slip, moving=False):
         super().__init__(kernel, h)
@@ -178,7 +180,7 @@ class WallState(_KernelStage):
         mt = self.materials
         ref = s.scratch.rows(0, st.n_total, 2) if mt.several else EMPTY.reshape(0, 2)
         ab = st["ab"] if self.moving else EMPTY.reshape(0, len(self.g))
-        wcsph.wall_state(st["x"], st["v"], st["rho"], st["p"], st["kind"], material_codes(s, mt), s.nl.half,
+        walls.wall_state(st["x"], st["v"], st["rho"], st["p"], st["kind"], material_codes(s, mt), s.nl.half,
                          *self.kargs, s.n, self.g, ab, self.code, mt.rho0, mt.c0, self.gamma, self.pb, self.no_slip,
                          st["vw"], ref)
 

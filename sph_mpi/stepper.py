@@ -49,6 +49,7 @@ class Stepper:
         self.grid = None          # the last step's cell grid: the next one reuses its arrays
         # SPH_MPI_CHECK_EXCHANGES=1: stale ghost fields poisoned, undeclared writes caught
         self.check = ExchangeCheck(state) if exchange_check.enabled() else None
+        self._restricted_for, self._restricted = None, {}  # the kept plan's typed restrictions, by kind
 
     def _global_max(self, value: float) -> float:
         return self.comm.allreduce(value, op=MPI.MAX) if self.comm.size > 1 else value
@@ -120,6 +121,20 @@ class Stepper:
         sch.reach.build(self.nl, self.grid, st, inert, numba.get_num_threads(), self.scratch, sch.stages)
         tm["neighbours"] += time.perf_counter() - t2
 
+    def _refresh(self, fields, kind) -> None:
+        """A halo refresh of ``fields``: every ghost row, or (a typed exchange) the rows of one
+        kind, with a restriction of the plan built once for as long as the plan is kept."""
+        st, plan = self.state, self.halo.plan
+        if kind is None:
+            plan.exchange(st.capacity_arrays(fields), shifted="x")
+            return
+        if self._restricted_for is not plan:
+            self._restricted_for, self._restricted = plan, {}
+        sub = self._restricted.get(kind)
+        if sub is None:
+            sub = self._restricted[kind] = plan.restricted(st["kind"] == kind)
+        sub.exchange(st.capacity_arrays(fields), shifted="x")
+
     def run_stages(self, dt: float, t: float, step: int, unstable) -> None:
         """The scheme's program; a reporting stage may ask for a longer reach (the step's
         exchange is then repeated) or declare the step unstable (``unstable(message)``)."""
@@ -128,7 +143,7 @@ class Stepper:
             for item in self.scheme.program:
                 t0 = time.perf_counter()
                 if item[0] == "halo":
-                    self.halo.plan.exchange(st.capacity_arrays(item[1]), shifted="x")
+                    self._refresh(item[1], item[2])
                     tm["halo"] += time.perf_counter() - t0
                     continue
                 stage, on_ghosts = item[1], item[2]

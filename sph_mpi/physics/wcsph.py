@@ -1,4 +1,4 @@
-"""Weakly compressible SPH: density, equation of state, momentum, and dummy-particle walls.
+"""Weakly compressible SPH: density, equation of state and momentum (the walls: :mod:`.walls`).
 
 Every function here is a numba kernel over arrays. Pair kernels take the half neighbour list
 ``half`` = (order, pos, bounds, start, nbr) of :class:`sph_mpi.neighbours.NeighbourList`, visit
@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from ..fields import FLUID, WALL
+from ..fields import FLUID
 from ..kernels import shape, slope_over_q
 from ..specialise import by_dimension
 from .pairs import add_vector, later_split, separation, shape_of_pair
@@ -59,8 +59,8 @@ def density_summation(x, m, kind, half, code, dim, sigma, h, n, rho):
 
 
 @njit(inline="always")
-def _continuity_pair(x, v, m, vol, rho, kind, mat, i, j, code, dim, fac_h, inv_h, eta2, dch_t, hydro_t, gravity,
-                     with_w):
+def _continuity_pair(x, v, m, vol, rho, kind, mat, i, j, code, dim, fac_h, inv_h, eta2, dch0, hydro0, dch_t, hydro_t,
+                     several, gravity, with_w):
     """One pair's d rho/dt terms for i and for j (zero for a row that is not fluid), and, with
     ``with_w``, W_ij / sigma_d h^-d (else 0: a kernel evaluation per pair saved). ``vol`` is
     m / rho per row; ``mat`` the material codes (empty: one material, code 0)."""
@@ -79,10 +79,10 @@ def _continuity_pair(x, v, m, vol, rho, kind, mat, i, j, code, dim, fac_h, inv_h
     vgw = vr * gw                             # v_ij . grad_i W_ij = v_ji . grad_j W_ji
     fi = kind[i] == FLUID
     fj = kind[j] == FLUID
-    dch = dch_t[0]
-    hydro = hydro_t[0]
+    dch = dch0
+    hydro = hydro0
     same = True
-    if mat.shape[0] > 0:
+    if several:  # a compile-time constant (the kernel's variant)
         # several materials: rho_i V_j, not m_j (a heavier neighbour's mass is no larger volume:
         # Colagrossi & Landrini 2003); diffusion within one material only, with its rho0 and c0
         ci = rho[i] * vol[j] * vgw
@@ -104,7 +104,7 @@ def _continuity_pair(x, v, m, vol, rho, kind, mat, i, j, code, dim, fac_h, inv_h
 
 @njit(inline="always")
 def _continuity(x, v, m, rho, kind, mat, half, code, dim, sigma, h, n,
-                delta, c0_t, rho0_t, gravity, drho, with_number_density, rhon, vol):
+                delta, c0_t, rho0_t, gravity, drho, with_number_density, rhon, vol, several):
     """d rho_i / dt = sum_j m_j (v_i - v_j) . grad_i W_ij  [+ delta-SPH diffusion]  (fluid rows).
 
     With delta > 0, the density diffusion of Molteni & Colagrossi (2009) with the hydrostatic
@@ -136,12 +136,13 @@ def _continuity(x, v, m, rho, kind, mat, half, code, dim, sigma, h, n,
     for k in range(c0_t.shape[0]):
         dch_t[k] = delta * h * c0_t[k]
         hydro_t[k] = rho0_t[k] / (c0_t[k] * c0_t[k])
+    dch0 = dch_t[0]  # material 0's, in registers (one material: the only ones)
+    hydro0 = hydro_t[0]
     w0 = shape(code, dim, 0.0)
-    multi = mat.shape[0] > 0
     for i in prange(order.shape[0]):
         drho[i] = 0.0
-        if delta > 0.0 or multi:  # a wall's volume: its lattice cell m / rho0 (walls carry material 0's rho0)
-            vol[i] = m[i] / (rho[i] if kind[i] == FLUID or not multi else rho0_t[0])
+        if delta > 0.0 or several:  # a wall's volume: its lattice cell m / rho0 (walls carry material 0's rho0)
+            vol[i] = m[i] / (rho[i] if kind[i] == FLUID or not several else rho0_t[0])
         if with_number_density:
             # the particle's own W(0) first; a wall row's volume is its own density's (its lattice
             # cell, the wall state's rho at the last evaluation): walls sum no number density
@@ -153,7 +154,7 @@ def _continuity(x, v, m, rho, kind, mat, half, code, dim, sigma, h, n,
             for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
                 j = nbr[k]
                 ci, cj, w = _continuity_pair(x, v, m, vol, rho, kind, mat, i, j, code, dim, fac_h, inv_h, eta2,
-                                             dch_t, hydro_t, gravity, with_number_density)
+                                             dch0, hydro0, dch_t, hydro_t, several, gravity, with_number_density)
                 drho[j] += cj
                 if with_number_density and kind[j] == FLUID:
                     rhon[j] += w
@@ -168,7 +169,7 @@ def _continuity(x, v, m, rho, kind, mat, half, code, dim, sigma, h, n,
             for k in range(start[q], start[q + 1]):
                 j = nbr[k]
                 ci, cj, w = _continuity_pair(x, v, m, vol, rho, kind, mat, i, j, code, dim, fac_h, inv_h, eta2,
-                                             dch_t, hydro_t, gravity, with_number_density)
+                                             dch0, hydro0, dch_t, hydro_t, several, gravity, with_number_density)
                 s += ci
                 sw += w
                 if k < split:  # a partner in the next slab got its terms in phase 1
@@ -191,16 +192,21 @@ def equation_of_state(rho, kind, mat, n, eos, rho0_t, c0_t, gamma, p_background,
     Tait p = B ((rho / rho0)^gamma - 1) with B = rho0 c0^2 / gamma; plus a background pressure.
     rho0 and c0 are the row's material's (``mat`` codes into the tables; empty: code 0)."""
     seven = gamma == 7.0  # water's exponent: x^7 by three multiplications instead of a pow
+    several = mat.shape[0] > 0
+    rho00 = rho0_t[0]
+    c20 = c0_t[0] * c0_t[0]
+    B0 = rho00 * c20 / gamma
     for i in prange(n):
         if kind[i] != FLUID:
             continue
-        k = mat[i] if mat.shape[0] > 0 else 0
-        rho0 = rho0_t[k]
-        c2 = c0_t[k] * c0_t[k]
+        rho0, c2, B = rho00, c20, B0
+        if several:  # this row's material's
+            rho0 = rho0_t[mat[i]]
+            c2 = c0_t[mat[i]] * c0_t[mat[i]]
+            B = rho0 * c2 / gamma
         if eos == EOS_LINEAR:
             p[i] = c2 * (rho[i] - rho0) + p_background
         else:
-            B = rho0 * c2 / gamma
             r = rho[i] / rho0
             if seven:
                 r2 = r * r
@@ -221,140 +227,6 @@ def density_from_pressure(eos, p, rho0, c0, gamma, p_background):
     if base < 1e-6:
         base = 1e-6
     return rho0 * base ** (1.0 / gamma)
-
-
-@njit(inline="always")
-def _wall_pair(x, v, rho, p, w, f, code, dim, inv_h, gravity, ab):
-    """The terms a fluid row f adds to the sums of a wall row w: W, (p_f + rho_f (g - a_w) . r_wf) W,
-    v_f W (the common factor sigma_d / h^d cancels in the ratios); a_w the wall row's prescribed
-    acceleration (``ab``: empty for walls at rest)."""
-    r2 = 0.0
-    gr = 0.0
-    moving = ab.shape[0] > 0
-    for d in range(dim):
-        dx = x[w, d] - x[f, d]
-        r2 += dx * dx
-        if moving:
-            gr += (gravity[d] - ab[w, d]) * dx
-        else:
-            gr += gravity[d] * dx
-    wt = shape(code, dim, np.sqrt(r2) * inv_h)
-    return (wt, (p[f] + rho[f] * gr) * wt, v[f, 0] * wt, (v[f, 1] * wt if dim > 1 else 0.0),
-            (v[f, 2] * wt if dim > 2 else 0.0))
-
-
-@njit(inline="always")
-def _add_wall_terms(rho, p, vw, w, dim, sw, sp, s0, s1, s2):
-    rho[w] += sw
-    p[w] += sp
-    vw[w, 0] += s0
-    if dim > 1:
-        vw[w, 1] += s1
-    if dim > 2:
-        vw[w, 2] += s2
-
-
-@njit(inline="always")
-def _add_wall_reference(ref, mat, rho0_t, c0_t, w, f, sw):
-    """Several materials: the wall row w's kernel-weighted sums of its fluid neighbours' rho0 and c0^2."""
-    if mat.shape[0] > 0:
-        k = mat[f]
-        ref[w, 0] += sw * rho0_t[k]
-        ref[w, 1] += sw * c0_t[k] * c0_t[k]
-
-
-@njit(inline="always")
-def _wall_state(x, v, rho, p, kind, mat, half, code, dim, sigma, h, n, gravity, ab,
-                eos, rho0_t, c0_t, gamma, p_background, no_slip, vw, ref):
-    """Pressure, density and viscous velocity of wall rows (Adami, Hu & Adams 2012, eq. 27-28).
-
-        p_w = (sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf) / sum_f W_wf
-                                        (a_w: ``ab``, a moving wall's acceleration; empty: at rest)
-        rho_w = EOS^-1(p_w)
-        v_w = 2 v_wall - sum_f v_f W_wf / sum_f W_wf   (no-slip), or v_wall (free-slip)
-
-    A wall particle with no fluid neighbour gets p_background and rho0. The sums are gathered in
-    the wall rows' own rho, p and vw, then turned into the values. With several materials
-    (``mat`` not empty) the EOS inverted is the one of rho0_w = sum_f rho0_f W_wf / sum_f W_wf
-    and c0_w^2 likewise: the material of the layer the wall faces (a blend where two meet),
-    summed in ``ref`` (2 columns per row); with one, material 0's.
-    """
-    order, pos, bounds, start, nbr = half
-    inv_h = 1.0 / h
-    multi = mat.shape[0] > 0
-    for i in prange(order.shape[0]):
-        if kind[i] == WALL:
-            rho[i] = 0.0
-            p[i] = 0.0
-            for d in range(dim):
-                vw[i, d] = 0.0
-            if multi:
-                ref[i, 0] = 0.0
-                ref[i, 1] = 0.0
-    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab's wall rows
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            if kind[i] != FLUID:
-                continue
-            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
-                j = nbr[k]
-                if kind[j] == WALL:
-                    sw, sp, s0, s1, s2 = _wall_pair(x, v, rho, p, j, i, code, dim, inv_h, gravity, ab)
-                    _add_wall_terms(rho, p, vw, j, dim, sw, sp, s0, s1, s2)
-                    _add_wall_reference(ref, mat, rho0_t, c0_t, j, i, sw)
-    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            if kind[i] == WALL:
-                aw, ap, a0, a1, a2 = rho[i], p[i], vw[i, 0], 0.0, 0.0
-                if dim > 1:
-                    a1 = vw[i, 1]
-                if dim > 2:
-                    a2 = vw[i, 2]
-                for k in range(start[q], start[q + 1]):
-                    j = nbr[k]
-                    if kind[j] == FLUID:
-                        sw, sp, s0, s1, s2 = _wall_pair(x, v, rho, p, i, j, code, dim, inv_h, gravity, ab)
-                        aw += sw
-                        ap += sp
-                        a0 += s0
-                        a1 += s1
-                        a2 += s2
-                        _add_wall_reference(ref, mat, rho0_t, c0_t, i, j, sw)
-                rho[i] = aw
-                p[i] = ap
-                vw[i, 0] = a0
-                if dim > 1:
-                    vw[i, 1] = a1
-                if dim > 2:
-                    vw[i, 2] = a2
-            elif kind[i] == FLUID:
-                for k in range(start[q], later_split(start, nbr, pos, q, b)):
-                    j = nbr[k]
-                    if kind[j] == WALL:
-                        sw, sp, s0, s1, s2 = _wall_pair(x, v, rho, p, j, i, code, dim, inv_h, gravity, ab)
-                        _add_wall_terms(rho, p, vw, j, dim, sw, sp, s0, s1, s2)
-                        _add_wall_reference(ref, mat, rho0_t, c0_t, j, i, sw)
-    for i in prange(n):
-        if kind[i] != WALL:
-            continue
-        sw = rho[i]
-        if sw > 0.0:
-            pw = p[i] / sw
-            p[i] = pw
-            if multi:
-                rho[i] = density_from_pressure(eos, pw, ref[i, 0] / sw, np.sqrt(ref[i, 1] / sw), gamma, p_background)
-            else:
-                rho[i] = density_from_pressure(eos, pw, rho0_t[0], c0_t[0], gamma, p_background)
-            for d in range(dim):
-                vw[i, d] = 2.0 * v[i, d] - vw[i, d] / sw if no_slip else v[i, d]
-        else:
-            p[i] = p_background
-            rho[i] = rho0_t[0]
-            for d in range(dim):
-                vw[i, d] = v[i, d]
 
 
 @njit(cache=True, parallel=True)
@@ -500,33 +372,24 @@ def _momentum(x, v, vw, m, rho, p, prho2, irho, kind, half, code, dim, sigma, h,
                 a[i, d] += gravity[d]
 
 
-def _momentum_variant(dim):
+def _momentum_variant(dim, multiphase):
     @njit(cache=True, parallel=True)
     def momentum_d(x, v, vw, m, rho, p, prho2, irho, kind, half, code, sigma, h, n, alpha, beta, c0, nu,
-                   wall_viscous, multiphase, gravity, a):
+                   wall_viscous, multiphase_arg, gravity, a):
+        # multiphase: this variant's constant (the argument chose the variant)
         _momentum(x, v, vw, m, rho, p, prho2, irho, kind, half, code, dim, sigma, h, n, alpha, beta, c0, nu,
                   wall_viscous, multiphase, gravity, a)
     return momentum_d
 
 
-def _continuity_variant(dim):
+def _continuity_variant(dim, several):
     @njit(cache=True, parallel=True)
     def continuity_d(x, v, m, rho, kind, mat, half, code, sigma, h, n, delta, c0_t, rho0_t, gravity, drho,
                      with_number_density, rhon, vol):
         _continuity(x, v, m, rho, kind, mat, half, code, dim, sigma, h, n, delta, c0_t, rho0_t, gravity, drho,
-                    with_number_density, rhon, vol)
+                    with_number_density, rhon, vol, several)
     return continuity_d
 
 
-def _wall_state_variant(dim):
-    @njit(cache=True, parallel=True)
-    def wall_state_d(x, v, rho, p, kind, mat, half, code, sigma, h, n, gravity, ab, eos, rho0_t, c0_t, gamma,
-                     p_background, no_slip, vw, ref):
-        _wall_state(x, v, rho, p, kind, mat, half, code, dim, sigma, h, n, gravity, ab, eos, rho0_t, c0_t, gamma,
-                    p_background, no_slip, vw, ref)
-    return wall_state_d
-
-
-momentum = by_dimension(_momentum, _momentum_variant, 11)
-continuity = by_dimension(_continuity, _continuity_variant, 8)
-wall_state = by_dimension(_wall_state, _wall_state_variant, 8)
+momentum = by_dimension(_momentum, _momentum_variant, 11, flag=lambda a: a[20])  # the multiphase pressure term
+continuity = by_dimension(_continuity, _continuity_variant, 8, flag=lambda a: a[5].shape[0] > 0)  # several materials

@@ -9,7 +9,7 @@ from sph_mpi.fields import FLUID, WALL
 from sph_mpi.kernels import get_kernel
 from sph_mpi.cells import CellGrid
 from sph_mpi.neighbours import NeighbourList
-from sph_mpi.physics import gas, shifting, tvf, wcsph
+from sph_mpi.physics import gas, shifting, tvf, walls, wcsph
 
 G = np.array([0.3, -9.81])
 H = 0.06
@@ -84,7 +84,7 @@ def _density(c, nl, k):
 def _wall_state(c, nl, k, mat=ONE, c0=C0, rho0=RHO0, ab=np.zeros((0, 2))):
     rho, p, vw = c["rho"].copy(), c["p"].copy(), np.zeros_like(c["x"])
     ref = np.zeros((len(rho), 2)) if len(mat) else np.zeros((0, 2))
-    wcsph.wall_state(c["x"], c["v"], rho, p, c["kind"], mat, nl.half, k.code, 2, k.sigma, H, len(rho), G, ab,
+    walls.wall_state(c["x"], c["v"], rho, p, c["kind"], mat, nl.half, k.code, 2, k.sigma, H, len(rho), G, ab,
                      wcsph.EOS_TAIT, rho0, c0, 7.0, 0.0, True, vw, ref)
     wall = c["kind"] == WALL
     return {"p": np.where(wall, p, 0.0), "rho": np.where(wall, rho, 0.0), "vw": np.where(wall[:, None], vw, 0.0)}
@@ -153,7 +153,7 @@ def pair_kernels():
     import inspect
 
     found = set()
-    for mod in (wcsph, tvf, shifting, gas):
+    for mod in (wcsph, walls, tvf, shifting, gas):
         for name, f in vars(mod).items():
             if name.startswith("_") or not callable(f):
                 continue

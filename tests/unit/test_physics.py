@@ -8,7 +8,7 @@ from sph_mpi.fields import FLUID, WALL
 from sph_mpi.kernels import get_kernel
 from sph_mpi.cells import CellGrid
 from sph_mpi.neighbours import NeighbourList
-from sph_mpi.physics import wcsph
+from sph_mpi.physics import walls, wcsph
 from sph_mpi.scheme import build_scheme, plan_exchanges
 
 G = np.array([0.3, -9.81])
@@ -164,7 +164,7 @@ def test_wall_state_extrapolates_hydrostatic_pressure():
     vw = np.zeros_like(x)
     nl = NeighbourList().build(CellGrid(np.array([-1.0, -1.0]), k.support(h), x, np.arange(len(x))), x, 1,
                                radius=k.support(h))
-    wcsph.wall_state(x, v, rho, p, kind, np.zeros(0, np.int8), nl.half, k.code, 2, k.sigma, h, 1, g,
+    walls.wall_state(x, v, rho, p, kind, np.zeros(0, np.int8), nl.half, k.code, 2, k.sigma, h, 1, g,
                      np.zeros((0, 2)), wcsph.EOS_LINEAR, np.array([1000.0]), np.array([20.0]), 7.0, 0.0, True, vw,
                      np.zeros((0, 2)))
     assert abs(p[0] - 1000.0 * 9.81 * (0.1 + dx / 2)) < 1e-9 * p[0]
@@ -173,7 +173,7 @@ def test_wall_state_extrapolates_hydrostatic_pressure():
     mat = np.concatenate([[0], np.ones(len(fluid), np.int8)]).astype(np.int8)
     rho[:] = 500.0
     p[1:] = 500.0 * 9.81 * (0.1 - fluid[:, 1])
-    wcsph.wall_state(x, v, rho, p, kind, mat, nl.half, k.code, 2, k.sigma, h, 1, g, np.zeros((0, 2)),
+    walls.wall_state(x, v, rho, p, kind, mat, nl.half, k.code, 2, k.sigma, h, 1, g, np.zeros((0, 2)),
                      wcsph.EOS_LINEAR, np.array([1000.0, 500.0]), np.array([20.0, 30.0]), 7.0, 0.0, True, vw,
                      np.zeros((len(x), 2)))
     assert abs(p[0] - 500.0 * 9.81 * (0.1 + dx / 2)) < 1e-9 * p[0]
@@ -194,9 +194,10 @@ def test_a_scene_builds_only_the_stages_and_fields_it_needs():
 
 def test_exchange_plan_refreshes_stale_fields_and_reuses_current_ones():
     db = build_scheme(load_case("dam_break_2d"))
-    halos = [item[1] for item in db.program if item[0] == "halo"]
-    assert sorted(halos[0]) == ["p", "rho"]               # after the EOS, before the wall state
-    assert sorted(halos[1]) == ["p", "rho", "vw"]         # after the wall state, before momentum
+    halos = [item[1:] for item in db.program if item[0] == "halo"]
+    assert sorted(halos[0][0]) == ["p", "rho"] and halos[0][1] is None  # after the EOS, before the wall state
+    # after the wall state, before momentum: the wall rows only (the fluid rows' p and rho are current)
+    assert sorted(halos[1][0]) == ["p", "rho", "vw"] and halos[1][1] == WALL
     assert {"x", "v", "m", "rho", "kind", "id"} <= set(db.halo_fields)
     # a summation scheme without walls runs its EOS on the ghost rows too: no p exchange needed
     s = build_scheme(load_case("taylor_green_2d", ["physics.density=summation", "physics.delta_sph=null",

@@ -73,6 +73,17 @@ for i in range(n):
 state["f"][:n] = -state["id"][:n]
 plan.exchange({"f": state["f"]})
 assert np.array_equal(state["f"][n:], -idr[n:]), "replayed exchange did not refresh the ghosts"
+# a typed refresh: only the rows of kind 1 (the mark every ghost shares with its owner row)
+state["f"][:n] = 7.0 * state["id"][:n]
+marked = state["kind"] == 1
+sub = plan.restricted(marked)
+sub.exchange({"f": state["f"], "x": state["x"]}, shifted="x")
+ghost = np.arange(n, cap)
+assert sub.n_rows == int(marked[n:].sum())
+assert np.array_equal(state["f"][ghost[marked[n:]]], 7.0 * idr[n:][marked[n:]]), "a marked ghost was not refreshed"
+assert np.array_equal(state["f"][ghost[~marked[n:]]], -idr[n:][~marked[n:]]), "an unmarked ghost was changed"
+d = state["x"][n:] - allx[idr[n:]]  # positions re-sent with their periodic shifts
+assert np.all(np.isin(np.round(d[:, 0], 12), [0.0, 1.0, -1.0]))
 # While no row has moved as far as a plan's radius, only the rows it sends can have left this
 # rank's box: moving every row by up to 0.9 radius (without crossing a periodic face, which
 # the driver treats as a change of rows), the owners found from those suspects are the owners.
