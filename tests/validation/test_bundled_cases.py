@@ -135,9 +135,10 @@ def test_wave_maker_against_linear_wavemaker_theory(tmp_path):
     """A piston wavemaker (kd = 1.53, stroke 0.04 m in 0.5 m of water), the wave height 1.5 m from
     the piston against Biesel's H / S = 1.417: measured 1.249, -11.9 % (-12.7 % at resolution 30:
     it does not converge). The simulated wave's k is 0.889 of linear theory's (the scheme's
-    gravity waves run fast, as the standing wave's period is short); at that k Biesel gives
-    1.292, and the height is -3.4 % from it. Thresholds at about twice those: a regression
-    shows; the issue's 5 % is not met (docs: the closing note)."""
+    gravity waves run fast, as the standing wave's period is short: Wendland C2 at h = 1.3 dx,
+    whose lattice error the quintic spline at h = dx does not have, k 1.002 and -2.1 % there);
+    at that k Biesel gives 1.292, and the height is -3.4 % from it. Thresholds at about twice
+    those: a regression shows; the issue's 5 % is not met at the bundled settings."""
     case, out = run_case(tmp_path, "wave_maker_2d", timeout=900)
     err = evaluate(case, out)
     assert abs(err["error_height"]) <= 0.24, err
