@@ -32,19 +32,28 @@ def _fluid_block(case):
     raise ValueError("the case has no fluid_block")
 
 
+def _window(case, run_dir, fields=None):
+    """The last snapshot, and the snapshots of the last ``reference.average_over`` seconds of the
+    run (the last one alone without it), read with ``fields`` (default: all)."""
+    files = snapshots(run_dir)
+    if not files:
+        raise FileNotFoundError(f"no snapshots in {run_dir}")
+    last = read_snapshot(files[-1], fields=fields)
+    window = case["reference"]["average_over"]
+    if window is None:
+        return last, [last]
+    start = last.time - window * (1 + 1e-9)
+    return last, [s for s in (read_snapshot(f, fields=fields) for f in files) if s.time >= start]
+
+
 def _settled(case, run_dir):
     """The last snapshot's fluid rows, by id, with pressure and height averaged over the snapshots
     of the last ``reference.average_over`` seconds: a weakly compressible liquid at rest keeps
     ringing acoustically (here ~2 % of the bottom pressure, period 4 H / c0), and one snapshot
     samples that ringing at a phase of its own. Returns (last snapshot, its fluid fields sorted
     by id, mean pressure, mean height, pressure range over the window, snapshots averaged)."""
-    files = snapshots(run_dir)
-    if not files:
-        raise FileNotFoundError(f"no snapshots in {run_dir}")
-    last = read_snapshot(files[-1])
+    last, use = _window(case, run_dir)
     window = case["reference"]["average_over"]
-    use = [last] if window is None else \
-        [s for s in map(read_snapshot, files) if s.time >= last.time - window * (1 + 1e-9)]
     if window is not None and len(use) < 8:
         raise ValueError(f"reference.average_over {window} s holds {len(use)} snapshots: write them closer "
                          "(output.every, output.start)")
@@ -218,13 +227,7 @@ def cavity(case, run_dir) -> dict:
     largest and the RMS difference over both lines, / U, and each line's."""
     from ..kernels import get_kernel
 
-    files = snapshots(run_dir)
-    if not files:
-        raise FileNotFoundError(f"no snapshots in {run_dir}")
-    last = read_snapshot(files[-1])
-    window = case["reference"]["average_over"]
-    use = [last] if window is None else \
-        [s for s in map(read_snapshot, files) if s.time >= last.time - window * (1 + 1e-9)]
+    last, use = _window(case, run_dir, fields=["position", "velocity", "kind"])
     blk = _fluid_block(case)
     lo, L = np.asarray(blk["lo"], float), blk["hi"][0] - blk["lo"][0]
     lid = next(b for b in case["particles"] if b["type"] == "walls")["velocity"][0]
@@ -268,14 +271,8 @@ def wavemaker(case, run_dir) -> dict:
     dx = case["length"] / case["resolution"]
     x_gauge = piston["lo"][0] + case["reference"]["gauge"]
     gauges = x_gauge - np.arange(6, -1, -1) * 0.125  # the last one is the gauge itself
-    files = snapshots(run_dir)
-    last = read_snapshot(files[-1])
-    window = case["reference"]["average_over"]
     t, eta = [], []
-    for fn in files:
-        s = read_snapshot(fn, fields=["position", "kind"])
-        if s.time < last.time - window * (1 + 1e-9):
-            continue
+    for s in _window(case, run_dir, fields=["position", "kind"])[1]:
         x = s.fields["position"][s.fields["kind"] == 0]
         t.append(s.time)
         eta.append([x[np.abs(x[:, 0] - xg) < dx, -1].max() for xg in gauges])
