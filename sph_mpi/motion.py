@@ -105,12 +105,11 @@ class MovingWalls:
     def place(self, st, t: float) -> float:
         """Put every owned moving row where its motion has it at t (x, v and the acceleration
         ``ab``); returns the farthest any of them moved (for the halo keeper's bound)."""
-        n = st.n_owned
         body = st.owned("body")
         x, v, ab, x0 = st.owned("x"), st.owned("v"), st.owned("ab"), st.owned("x0")
         moved = 0.0
         for k, motion in enumerate(self.motions, start=1):
-            rows = np.flatnonzero(body[:n] == k)
+            rows = np.flatnonzero(body == k)
             if not len(rows):
                 continue
             xk, vk, ak = motion.place(x0[rows], t)

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import operators
-from .fields import WALL, tensor_index
+from .fields import FLUID, WALL, tensor_index
 from .integrator import kick_scalar
 from .physics import gas, shifting, tvf, walls, wcsph
 from .scratch import Scratch
@@ -416,5 +416,5 @@ class StrainRate(_KernelStage):
             for b in range(a, dim):
                 # (grad v)_ab = d v_b / d x_a, corrected: L^-1 applied to each component's gradient
                 dab = np.einsum("ic,ic->i", linv[:, a, :], grads[b]) + np.einsum("ic,ic->i", linv[:, b, :], grads[a])
-                out[: s.n, tensor_index(dim, a, b)] = 0.5 * np.where(st["kind"][: s.n] == 0, dab, 0.0)
+                out[: s.n, tensor_index(dim, a, b)] = 0.5 * np.where(st["kind"][: s.n] == FLUID, dab, 0.0)
 

@@ -55,13 +55,26 @@ def test_xdmf_describes_every_snapshot_and_dataset(tmp_path, case, dim):
             assert names == set(f["particles"])  # every stored field is an attribute or the geometry
 
 
-def test_restart_on_another_rank_count_is_bitwise(tmp_path):
+RESTARTED = {
+    "dam_break": ["dam_break_2d", *SMALL],
+    # two materials: the material codes travel in the checkpoint
+    "two_layers": ["two_layer_tank_2d", "--set", "output.every=null", "--set", "output.every_steps=20"],
+    # a moving piston: its x0, body code and acceleration travel in the checkpoint
+    "moving_walls": ["wave_maker_2d", "--set", "resolution=8", "--set", "output.every=null",
+                     "--set", "output.every_steps=20", "--set", "particles.2.motion.period=0.2",
+                     "--set", "particles.2.motion.ramp=0"],
+}
+
+
+@pytest.mark.parametrize("name", list(RESTARTED))
+def test_restart_on_another_rank_count_is_bitwise(tmp_path, name):
     """2 ranks for 40 steps == 2 ranks for 20 steps, then a restart on 3 ranks for 20 more."""
+    case = RESTARTED[name]
     whole, part = tmp_path / "whole", tmp_path / "part"
-    run_cli(2, "dam_break_2d", *SMALL, "--steps", "40", "--output", whole, "-q")
-    run_cli(2, "dam_break_2d", *SMALL, "--steps", "20", "--output", part, "-q")
+    run_cli(2, *case, "--steps", "40", "--output", whole, "-q")
+    run_cli(2, *case, "--steps", "20", "--output", part, "-q")
     assert (part / "checkpoint_000020.h5").exists()
-    run_cli(3, "dam_break_2d", *SMALL, "--steps", "20", "--restart", part / "checkpoint_000020.h5", "-q")
+    run_cli(3, *case, "--steps", "20", "--restart", part / "checkpoint_000020.h5", "-q")
     a, fa = sorted_fields(whole / "checkpoint_000040.h5")
     b, fb = sorted_fields(part / "checkpoint_000040.h5")
     assert a.time == b.time and a.attrs["dt"] == b.attrs["dt"]
@@ -72,6 +85,8 @@ def test_restart_on_another_rank_count_is_bitwise(tmp_path):
     assert all(np.array_equal(sa[k], sb[k]) for k in sa)
     summary = json.loads((part / "summary.json").read_text())
     assert summary["steps"] == 40 and summary["steps_this_run"] == 20 and summary["ranks"] == 3
+    extra = {"two_layers": {"material"}, "moving_walls": {"body", "initial_position", "body_acceleration"}}
+    assert extra.get(name, set()) <= set(fa), sorted(fa)  # the new physics' fields are in the checkpoint
 
 
 def test_restart_keeps_physics_but_may_change_output_and_end(tmp_path):
