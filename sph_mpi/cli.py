@@ -43,10 +43,22 @@ def run_parser() -> argparse.ArgumentParser:
     return p
 
 
-def _comm():
+def _world():
     from mpi4py import MPI
 
     return MPI.COMM_WORLD
+
+
+def _comm():
+    """COMM_WORLD, refused when the batch system started more tasks than MPI joined."""
+    comm = _world()
+    # srun with an MPI plugin the library does not speak starts N singletons (MPICH does; Open
+    # MPI refuses): N copies of one run would write into one folder
+    step_tasks = os.environ.get("SLURM_STEP_NUM_TASKS", "1")
+    if comm.size == 1 and step_tasks.isdigit() and int(step_tasks) > 1:
+        raise CaseError(f"srun started {step_tasks} tasks but MPI sees 1 rank: srun's MPI plugin does not "
+                        "fit this MPI library (set SPH_MPI_LAUNCH; jobs/README.md)")
+    return comm
 
 
 def _say(comm, *lines, file=None):
@@ -140,18 +152,18 @@ def main(argv=None) -> int:
         return run_main(argv)
     except UnstableError as exc:
         # The ranks stopped together (the verdict travels in the per-step Allreduce).
-        if _comm().rank == 0:
+        if _world().rank == 0:
             print(f"sph-mpi: unstable: {exc}", file=sys.stderr, flush=True)
         return EXIT_UNSTABLE
     except CaseError as exc:
         # Every rank validated the same case and reached the same verdict: rank 0 says it once.
-        if _comm().rank == 0:
+        if _world().rank == 0:
             print(f"sph-mpi: case error: {exc}", file=sys.stderr, flush=True)
         return EXIT_CASE
     except FileNotFoundError as exc:
         # A missing file is seen by the rank that looked for it, not necessarily by all: on
         # several ranks the others may be waiting for it in a collective call, so end the job.
-        comm = _comm()
+        comm = _world()
         where = f"rank {comm.rank}: " if comm.size > 1 else ""
         print(f"sph-mpi: {where}error: {exc}", file=sys.stderr, flush=True)
         if comm.size > 1:

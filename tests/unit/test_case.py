@@ -1,6 +1,7 @@
 """Case files: validation with key paths, close matches, --set, safe YAML, bundled cases."""
 
 import json
+import os
 import subprocess
 import sys
 
@@ -114,6 +115,17 @@ def test_unknown_case_names_the_closest_bundled_one():
 def _cli(*args, cwd):
     return subprocess.run([sys.executable, "-m", "sph_mpi", *args], capture_output=True, text=True, cwd=cwd,
                           timeout=120)
+
+
+def test_tasks_started_as_singletons_are_refused_before_anything_is_written(tmp_path):
+    """srun with a plugin the MPI library does not speak starts N singletons (MPICH does): each
+    would write the same run into one folder."""
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-m", "sph_mpi", "poiseuille_2d", "--output", str(out)], capture_output=True,
+                       text=True, cwd=tmp_path, timeout=120, env={**os.environ, "SLURM_STEP_NUM_TASKS": "4"})
+    assert r.returncode == 2 and not out.exists()
+    assert r.stderr.strip().splitlines() == ["sph-mpi: case error: srun started 4 tasks but MPI sees 1 rank: srun's "
+                                             "MPI plugin does not fit this MPI library (set SPH_MPI_LAUNCH; jobs/README.md)"]
 
 
 def test_cli_bad_case_is_one_line_exit_2_and_writes_nothing(tmp_path):
