@@ -36,14 +36,14 @@ def fluid_positions(out):
 
 def test_hydrostatic_tank_settles_to_the_exact_pressure(tmp_path):
     """p = rho0 g (H - y) at t sqrt(g/H) = 20, each particle's pressure averaged over the last
-    0.64 s (the tank keeps ringing acoustically, +-2.4 % of rho0 g H at the bottom: one snapshot
-    alone sees a phase of it): L2 <= 2.2 % of rho0 g H (measured 1.14 %), |v|max <= 0.014
-    sqrt(gH) (measured 0.0068)."""
+    0.64 s (the tank keeps ringing acoustically, +-2.2 % of rho0 g H at the bottom: one snapshot
+    alone sees a phase of it): L2 <= 0.8 % of rho0 g H (measured 0.41 %; 1.14 % with Wendland C2
+    at 1.3 dx), |v|max <= 0.007 sqrt(gH) (measured 0.0034)."""
     case, out = run_case(tmp_path, "hydrostatic_tank_2d")
     err = evaluate(case, out)
     assert err["time_nondim"] >= 20 - 1e-9 and err["snapshots_averaged"] >= 60, err
-    assert err["error_pressure_l2"] <= 0.022, err
-    assert err["error_velocity_max"] <= 0.014, err
+    assert err["error_pressure_l2"] <= 0.008, err
+    assert err["error_velocity_max"] <= 0.007, err
     first, last = read_snapshot(snapshots(out)[0]), read_snapshot(snapshots(out)[-1])
     m0 = first.fields["mass"][np.argsort(first.fields["id"])]
     m1 = last.fields["mass"][np.argsort(last.fields["id"])]
@@ -54,17 +54,17 @@ def test_hydrostatic_tank_settles_to_the_exact_pressure(tmp_path):
 
 def test_two_layer_tank_holds_the_pressure_of_its_layers(tmp_path):
     """A light liquid (rho0 500) on water, each its own material, to t sqrt(g/H) = 20, averaged as
-    above: pressure L2 <= 2.8 % of the bottom pressure (measured 1.38 %; water 1.89 %, the light
-    layer 0.45 %), |v|max <= 0.024 sqrt(gH) (measured 0.0116), and the layers stay put: each
-    layer's mean height within 0.1 dx of its start (measured -0.004 and -0.018 dx). Every
-    particle keeps its material."""
+    above: pressure L2 <= 0.6 % of the bottom pressure (measured 0.29 %; water 0.40 %, the light
+    layer 0.11 %; the issue's target is 1 %), |v|max <= 0.009 sqrt(gH) (measured 0.0046), and the
+    layers stay put: each layer's mean height within 0.02 dx of its start (measured 0.004 dx
+    both). Every particle keeps its material."""
     case, out = run_case(tmp_path, "two_layer_tank_2d")
     err = evaluate(case, out)
     assert err["time_nondim"] >= 20 - 1e-9 and err["snapshots_averaged"] >= 60, err
-    assert err["error_pressure_l2"] <= 0.028, err
-    assert max(err["error_pressure_l2_by_material"].values()) <= 0.038, err
-    assert err["error_velocity_max"] <= 0.024, err
-    assert max(abs(d) for d in err["layer_height_change_dx"].values()) <= 0.1, err
+    assert err["error_pressure_l2"] <= 0.006, err
+    assert max(err["error_pressure_l2_by_material"].values()) <= 0.008, err
+    assert err["error_velocity_max"] <= 0.009, err
+    assert max(abs(d) for d in err["layer_height_change_dx"].values()) <= 0.02, err
     first, last = read_snapshot(snapshots(out)[0]), read_snapshot(snapshots(out)[-1])
     start, end = (s.fields["material"][np.argsort(s.fields["id"])] for s in (first, last))
     assert np.array_equal(start, end) and set(np.unique(start)) == {0, 1}
@@ -72,12 +72,11 @@ def test_two_layer_tank_holds_the_pressure_of_its_layers(tmp_path):
 
 @pytest.mark.slow
 def test_two_layer_tank_at_resolution_40(tmp_path):
-    """The same at twice the resolution: pressure L2 <= 2 % (measured 0.99 %; water 1.37 %,
-    the light layer 0.30 %). The single-liquid tank measures 1.10 % there and 1.14 % at 20:
-    the bias that remains is the one-liquid scheme's."""
+    """The same at twice the resolution: pressure L2 <= 0.5 % (measured 0.25 %; the single-liquid
+    tank 0.33 % there, 0.41 % at 20)."""
     case, out = run_case(tmp_path, "two_layer_tank_2d", "resolution=40")
     err = evaluate(case, out)
-    assert err["error_pressure_l2"] <= 0.02, err
+    assert err["error_pressure_l2"] <= 0.005, err
 
 
 def test_dam_break_front_and_stability_to_T8(tmp_path):
@@ -122,28 +121,26 @@ def test_couette_start_up(tmp_path):
 
 
 def test_standing_wave_period_against_the_dispersion_relation(tmp_path):
-    """The first sloshing mode against omega^2 = g k tanh(k d). Measured: the period is 5 % short
-    at resolution 25 (4.7 % at 40): this WCSPH free surface restores about 11 % more strongly
-    than linear theory. The bound records that accuracy; it is not the theory's."""
+    """The first sloshing mode against omega^2 = g k tanh(k d). Measured: 0.10 % at resolution 25,
+    under 0.05 % (the fit's frequency step) at 50. With Wendland C2 at 1.3 dx it was 5.2 % short,
+    and 4.7 % at 40: that kernel's lattice error, not the scheme's (README)."""
     case, out = run_case(tmp_path, "standing_wave_2d")
     err = evaluate(case, out)
     assert err["modal_amplitude"] > 0.5 * case["particles"][0]["surface_wave"]["amplitude"], err  # it sloshes
-    assert err["error_period"] <= 0.06, err
+    assert err["error_period"] <= 0.003, err
 
 
 def test_wave_maker_against_linear_wavemaker_theory(tmp_path):
     """A piston wavemaker (kd = 1.53, stroke 0.04 m in 0.5 m of water), the wave height 1.5 m from
-    the piston against Biesel's H / S = 1.417: measured 1.249, -11.9 % (-12.7 % at resolution 30:
-    it does not converge). The simulated wave's k is 0.889 of linear theory's (the scheme's
-    gravity waves run fast, as the standing wave's period is short: Wendland C2 at h = 1.3 dx,
-    whose lattice error the quintic spline at h = dx does not have, k 1.002 and -2.1 % there);
-    at that k Biesel gives 1.292, and the height is -3.4 % from it. Thresholds at about twice
-    those: a regression shows; the issue's 5 % is not met at the bundled settings."""
+    the piston against Biesel's H / S = 1.417: measured 1.386, -2.1 %. The simulated wave's k
+    is 1.002 of linear theory's, and the height -2.3 % from Biesel at that k. (With Wendland C2
+    at 1.3 dx the waves ran long, k 0.889, and the height fell 11.9 % short: README.)
+    Thresholds at about twice those."""
     case, out = run_case(tmp_path, "wave_maker_2d", timeout=900)
     err = evaluate(case, out)
-    assert abs(err["error_height"]) <= 0.24, err
-    assert abs(err["error_height_at_measured_k"]) <= 0.07, err
-    assert 0.8 <= err["k_measured_over_k"] <= 1.0, err
+    assert abs(err["error_height"]) <= 0.045, err
+    assert abs(err["error_height_at_measured_k"]) <= 0.05, err
+    assert 0.98 <= err["k_measured_over_k"] <= 1.02, err
     assert err["fit_residual_over_height"] <= 0.05, err  # a clean sinusoid at the piston's period
 
 
