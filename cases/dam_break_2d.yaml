@@ -38,5 +38,11 @@ time:
   cfl: 0.25
 output:
   every: 0.02258       # T every 0.1: 30 snapshots
+  probes_every: 0.002258   # T every 0.01
 reference:
   type: martin_moyce
+probes:              # probes.csv
+  front: {type: front}                                              # the surge front's x (m)
+  wall_sensor: {type: point, field: pressure, at: [4.0, 0.16]}      # on the far wall's face, 0.16 a up
+  far_wall: {type: force, from: [4.0, 0.0], to: [4.0, 4.0]}         # the liquid's push on the far wall
+  level_mid: {type: gauge, x: 2.0}                                  # the surface height at x = 2 a

@@ -27,8 +27,8 @@ particles:
     hi: [2.0, 1.2]
     sides: [x-, x+, y-]
 physics:
-  kernel: quintic_spline   # small waves and still water: Wendland C2 at 1.3 dx has a lattice error that
-  h_factor: 1.0            # makes gravity waves run fast (README, "Choosing the kernel"); as the viscous cases
+  kernel: quintic_spline   # small waves and still water, as the viscous cases: Wendland C2 at 1.3 dx has a
+  h_factor: 1.0            # lattice error that makes gravity waves run fast (README, "Choosing the kernel")
   density: continuity
   eos: {type: tait, rho0: 1000.0, c0: 31.32, gamma: 7.0}   # c0 = 10 sqrt(g H)
   viscosity: {alpha: 0.1}

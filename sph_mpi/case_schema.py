@@ -229,7 +229,25 @@ OUTPUT = Section({
                              "always written when a run ends or is stopped)", check=at_least(1), nullable=True),
     "checkpoints_kept": Spec("int", 2, "keep this many of the newest checkpoints; older ones are deleted",
                              check=at_least(1)),
+    "probes_every": Spec("float", None, "probes.csv sampling interval in simulated time (s); default every step",
+                         check=positive, nullable=True),
 })
+
+PROBE = Section({
+    "type": Spec("str", doc="point: a field at a point (Shepard SPH interpolation over the liquid); gauge: "
+                 "the free-surface elevation at x (2D); front: the surge front's x; force: the liquid's "
+                 "pressure force and moment on a wall segment (2D, per metre)",
+                 choices=["point", "gauge", "front", "force"]),
+    "field": Spec("str", "pressure", "point: a snapshot field, a vector's component as velocity.x"),
+    "at": Spec("vector", None, "point: where (m)", length="dim", nullable=True),
+    "x": Spec("float", None, "gauge: the abscissa of its vertical line (m)", nullable=True),
+    "floor": Spec("float", None, "front: the floor's height (m); default the lowest fluid block's", nullable=True),
+    "from": Spec("vector", None, "force: the segment's start (m); walk to 'to' with the liquid on your left",
+                 length="dim", nullable=True),
+    "to": Spec("vector", None, "force: the segment's end (m)", length="dim", nullable=True),
+    "points": Spec("int", 40, "force: the equal pieces the segment is integrated over", check=at_least(1)),
+    "about": Spec("vector", None, "force: the moment's centre (m); default 'from'", length="dim", nullable=True),
+}, "a probe, written to probes.csv at output.probes_every (sph_mpi.probes)")
 
 PARALLEL = Section({
     "rebalance_threshold": Spec("float", 1.1, "repartition when max/mean load exceeds this",
@@ -282,6 +300,7 @@ CASE = Section({
     "physics": PHYSICS,
     "time": TIME,
     "output": OUTPUT,
+    "probes": Named(PROBE, "what the run measures while it runs, by name: probes.csv (sph_mpi.probes)"),
     "parallel": PARALLEL,
     "watchdog": WATCHDOG,
     "reference": REFERENCE,

@@ -8,13 +8,13 @@ decomposition (:mod:`sph_mpi.decomposition`) and the run's files (:mod:`sph_mpi.
     stepper          one kick-drift-kick step with every exchange (halo_keeper, the scheme hooks)
     timestep         the next dt, the largest load, a stop signal and the watchdog, in one Allreduce
     balance          weights, load, when to repartition
-    run_folder       snapshots, the XDMF series, checkpoints, summary.json, when to write them
+    run_folder       snapshots, the XDMF series, checkpoints, summary.json, probes.csv, when to write them
     report           the progress line and the summary
     signals          SIGTERM / SIGUSR1 / SIGINT caught for the run (a batch system's time limit)
 
-A run ends at the case's end time, after ``--steps``, or on a signal; every way writes a
-checkpoint: every conserved field plus t, step and the next dt. :meth:`Simulation.restore`
-continues from one on any number of ranks, bit for bit.
+A run ends at the case's end time, after ``--steps``, or on a signal; every way writes a checkpoint
+(every conserved field, t, step, the next dt): :meth:`Simulation.restore` continues it on any number
+of ranks, bit for bit.
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ from .errors import UnstableError
 from .fields import FIELDS, ParticleState
 from .initial_state import initial_rows
 from .log import get_logger
-from .run_folder import OutputSchedule, RunFolder, output_fields, read_checkpoint
+from .run_folder import OutputSchedule, ProbeLog, RunFolder, output_fields, read_checkpoint
 from .scheme import build_scheme
 from .stepper import Stepper
 from .timestep import TimeStep
@@ -50,26 +50,23 @@ class Simulation:
     def __init__(self, case: dict, comm=None, output_dir: str | os.PathLike | None = None, overwrite: bool = False):
         self.comm = comm if comm is not None else MPI.COMM_WORLD
         self.case, self.scheme = case, build_scheme(case)
-        d = case["domain"]
-        self.domain = Domain(d["lo"], d["hi"], d["periodic"])
+        self.domain = Domain(*(case["domain"][k] for k in ("lo", "hi", "periodic")))
         self.domain.check_radius(self.scheme.radius)
         self.dec = Decomposition(self.comm, self.domain)
         self.state = ParticleState(case["dim"], self.scheme.fields, self.scheme.conserved)
         self.timers: dict[str, float] = defaultdict(float)
-        par = case["parallel"]
-        self.balance = Balance(self.comm.size, par["wall_weight"], par["rebalance_threshold"])
+        self.balance = Balance(self.comm.size, case["parallel"]["wall_weight"], case["parallel"]["rebalance_threshold"])
         self.stepper = Stepper(self.comm, self.scheme, self.domain, self.dec, self.state, self.balance, self.timers)
         self.watchdog = Watchdog(case, self.scheme, self.domain)
         self.timestep = TimeStep(self.comm, self.scheme, self.watchdog)
         self._backup = LastGoodState()  # what an unstable run writes as its checkpoint
         self.folder = RunFolder(self.comm, output_dir, case, overwrite) if output_dir is not None else None
         self.output_fields = output_fields(case, self.scheme)
-        self.t, self.step, self.dt = 0.0, 0, 0.0
-        self.counts = {"fluid": 0, "wall": 0}
+        self.probes = ProbeLog.for_case(self.comm, output_dir, case, self.scheme.fields)  # probes.csv
+        self.t, self.step, self.dt, self.counts = 0.0, 0, 0.0, {"fluid": 0, "wall": 0}
         self._signal_seen = 0   # set by the signal handler, on this rank only
         self.stop_signal = 0    # the signal every rank has agreed on (in the time step's Allreduce)
-        self.status = "running"
-        self.budget0 = None     # energy and momentum when this run started
+        self.status, self.budget0 = "running", None  # budget0: energy and momentum when this run started
 
     # ------------------------------------------------------------------ set-up
     def _admit(self, rows: int) -> None:
@@ -106,6 +103,7 @@ class Simulation:
         self.timers["setup"] += time.perf_counter() - t0
         if self.folder is not None:
             self.write_snapshot()
+        self.probes.start(self.t, self.state)
 
     def restore(self, path) -> None:
         """Continue from a checkpoint, on however many ranks this run has.
@@ -127,6 +125,7 @@ class Simulation:
         self.timers["setup"] += time.perf_counter() - t0
         if self.folder is not None:
             self.folder.rebuild_series(self.step)
+        self.probes.resume(self.t)
 
     # ------------------------------------------------------------------ stepping
     def advance(self, dt: float) -> None:
@@ -196,6 +195,7 @@ class Simulation:
                         self.write_snapshot()
                     if checkpoint:
                         self.write_checkpoint()
+                self.probes.after_step(self.t, self.state)
                 progress.tick(self.step, self.t, self.dt)
             stepping = progress.elapsed()
             self.timers["stepping"] += stepping
@@ -210,33 +210,34 @@ class Simulation:
                 self.write_checkpoint()
             return self.summary(self.step - start_step, stepping, self.status)
         finally:
+            self.probes.close()
             if frozen:
                 gc.unfreeze()  # back to the collector's care: a later run or a test may drop them
             # Only now: the same signal reaches every rank, some after the others have stopped.
             signals.restore(previous)
 
     def _on_signal(self, signum, frame) -> None:
-        # Only a flag: the ranks agree on it in the next step's Allreduce and stop together
-        # after that step. Acting on it here, on one rank, would strand the others.
+        # only a flag: the ranks agree on it in the next step's Allreduce (acting here would strand them)
         self._signal_seen = int(signum)
 
     # ------------------------------------------------------------------ output
     def _datasets(self, names) -> dict:
         return {FIELDS[f].dataset: self.state.owned(f) for f in names}
 
-    def write_snapshot(self) -> str:
+    def _timed_output(self, write, *args) -> str:
         t0 = time.perf_counter()
-        path = self.folder.write_snapshot(self._datasets(self.output_fields), self.step, self.t,
-                                          self.counts["fluid"] + self.counts["wall"])
+        path = write(*args)
         self.timers["output"] += time.perf_counter() - t0
         return path
 
+    def write_snapshot(self) -> str:
+        return self._timed_output(self.folder.write_snapshot, self._datasets(self.output_fields), self.step, self.t,
+                                  self.counts["fluid"] + self.counts["wall"])
+
     def write_checkpoint(self) -> str:
         """Every conserved field and the integrator state; the oldest beyond ``checkpoints_kept`` go."""
-        t0 = time.perf_counter()
-        path = self.folder.write_checkpoint(self._datasets(self.state.conserved), self.step, self.t, self.dt)
-        self.timers["output"] += time.perf_counter() - t0
-        return path
+        return self._timed_output(self.folder.write_checkpoint, self._datasets(self.state.conserved), self.step,
+                                  self.t, self.dt)
 
     snapshots = property(lambda self: self.folder.snapshots if self.folder is not None else [])
     checkpoints = property(lambda self: self.folder.checkpoints if self.folder is not None else [])

@@ -1,4 +1,5 @@
-"""``sph-mpi plot OUTPUT_DIR [--field F] [--step N] [--out FILE.png]``: a snapshot as a picture.
+"""``sph-mpi plot OUTPUT_DIR [--field F] [--step N] [--out FILE.png]``: a snapshot as a picture;
+``sph-mpi plot OUTPUT_DIR --probes [NAME ...]``: the run's probes.csv against time, a panel each.
 
 Particles are drawn as dots coloured by a field (its magnitude for a vector field), with the
 time in the title and a colour bar; wall particles are grey. A 3D snapshot is shown as the
@@ -81,6 +82,45 @@ def plot_snapshot(path: str, field: str = "pressure", out: str | None = None, sl
     return out
 
 
+def read_probes(path) -> tuple[list[str], np.ndarray]:
+    """probes.csv: its column headers and values (rows: samples; column 0 the time)."""
+    with open(path, encoding="ascii") as f:
+        header = f.readline().rstrip("\n").split(",")
+    return header, np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+
+
+def plot_probes(run_dir, names=None, out=None) -> str:
+    """One panel per probe of ``run_dir``/probes.csv (``names``: only these), against time."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    path = os.path.join(run_dir, "probes.csv")
+    if not os.path.exists(path):
+        raise FileNotFoundError(f"{path}: no such file (the case has no probes:, or the run has not started)")
+    header, data = read_probes(path)
+    groups: dict[str, list[int]] = {}
+    for k, label in enumerate(header[1:], start=1):
+        groups.setdefault(label.split(" [")[0].split(".")[0], []).append(k)
+    chosen = list(groups) if not names else names
+    unknown = [n for n in chosen if n not in groups]
+    if unknown:
+        raise KeyError(f"no probe named {', '.join(unknown)} in {path} (it has {', '.join(groups)})")
+    fig, axes = plt.subplots(len(chosen), 1, figsize=(7, 2.2 * len(chosen)), sharex=True, squeeze=False)
+    for ax, name in zip(axes[:, 0], chosen):
+        for k in groups[name]:
+            ax.plot(data[:, 0], data[:, k], label=header[k])
+        ax.legend(loc="best", fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel(header[0])
+    out = out or os.path.join(run_dir, "probes.png")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
 @subcommand("plot")
 def plot_main(argv) -> int:
     p = Parser(prog="sph-mpi plot", description="Draw a snapshot's particles coloured by a field.")
@@ -90,10 +130,15 @@ def plot_main(argv) -> int:
     p.add_argument("--out", help="PNG file to write (default: next to the snapshot)")
     p.add_argument("--slice", default="z", choices=["x", "y", "z", "none"],
                    help="3D: the axis normal to the middle slab shown, or none for a projection")
+    p.add_argument("--probes", nargs="*", metavar="NAME",
+                   help="draw probes.csv instead, every probe or the ones named, against time")
     args = p.parse_args(argv)
     try:
-        path = _snapshot_path(args.output_dir, args.step)
-        out = plot_snapshot(path, args.field, args.out, args.slice)
+        if args.probes is not None:
+            out = plot_probes(args.output_dir, args.probes, args.out)
+        else:
+            path = _snapshot_path(args.output_dir, args.step)
+            out = plot_snapshot(path, args.field, args.out, args.slice)
     except (FileNotFoundError, KeyError) as exc:
         print(f"sph-mpi plot: error: {exc.args[0]}", file=sys.stderr)
         return EXIT_CASE

@@ -10,17 +10,20 @@ import os
 import re
 from pathlib import Path
 
+import numpy as np
+
 from .case import check_restart_compatible, dump_case, parse_yaml, validate
 from .errors import CaseError, make_output_folder, unwritable
 from .fields import FIELDS, WALL
 from .io import SnapshotError, read_snapshot, write_snapshot
 from .io.xdmf import SnapshotEntry, write_xdmf
+from .probes import build_probes
 
 
 class RunFolder:
     """The files of one run in ``path``; every method is collective over ``comm``."""
 
-    RUN_FILES = ("snapshot_*.h5", "checkpoint_*.h5", "snapshots.xdmf", "summary.json", "case.yaml")
+    RUN_FILES = ("snapshot_*.h5", "checkpoint_*.h5", "snapshots.xdmf", "summary.json", "case.yaml", "probes.csv")
 
     def __init__(self, comm, path, case: dict, overwrite: bool = False):
         self.comm, self.path, self.case, self.overwrite = comm, Path(path), case, overwrite
@@ -109,6 +112,94 @@ class RunFolder:
             (self.path / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
 
 
+class ProbeLog:
+    """probes.csv: a header of the probes' columns with their units, ``time`` first, then a row
+    per sample, every value as the shortest decimal that reads back to the same float. Each
+    sample gathers every rank's contributions on rank 0, orders them by particle id and lets each
+    probe combine them (:mod:`sph_mpi.probes`): the file is bitwise the same on any number of
+    ranks. A row is flushed as it is written, so a run that dies keeps every sample it took."""
+
+    def __init__(self, comm, path, probes: list, every: float | None):
+        self.comm, self.path, self.probes, self.every = comm, Path(path) / "probes.csv", probes, every
+        self.header = ",".join(["time [s]"] + [f"{label} [{unit}]" for pr in probes for label, unit in pr.columns])
+        self.fields = sorted({f for pr in probes for f in pr.fields})
+        self.next_time, self.file = 0.0, None
+
+    def open(self, t: float, restart: bool) -> None:
+        """A fresh run: a new file (then a sample at ``t``). After a restart at t: the rows up to t
+        are kept (what the interrupted run wrote after its checkpoint is taken again), and
+        sampling goes on after t."""
+        problem = None
+        if self.comm.rank == 0:
+            kept = []
+            if restart and self.path.exists():
+                lines = self.path.read_text().splitlines()
+                if lines and lines[0] != self.header:
+                    problem = (f"{self.path} has other columns than this run's probes: move it away to "
+                               "start a new one")
+                kept = [ln for ln in lines[1:] if ln and float(ln.split(",", 1)[0]) <= t]
+            if problem is None:
+                self.file = open(self.path, "w", encoding="ascii")
+                self.file.write("\n".join([self.header] + kept) + "\n")
+                self.file.flush()
+        problem = self.comm.bcast(problem)
+        if problem is not None:
+            raise CaseError(problem)
+        self.next_time = next_time(t, self.every) if restart else t
+
+    @classmethod
+    def for_case(cls, comm, path, case: dict, state_fields) -> ProbeLog:
+        """The case's probes' log in ``path``; one that does nothing where the case has no probes
+        or the run writes no files."""
+        probes = build_probes(case, state_fields) if path is not None else []
+        return cls(comm, path or ".", probes, case["output"]["probes_every"])
+
+    def start(self, t: float, state) -> None:
+        """A fresh run: a new file and its first row."""
+        if self.probes:
+            self.open(t, restart=False)
+            self.sample(t, state)
+
+    def resume(self, t: float) -> None:
+        """After a restart at t (:meth:`open`)."""
+        if self.probes:
+            self.open(t, restart=True)
+
+    def after_step(self, t: float, state) -> None:
+        """A row if one is due at t."""
+        if self.probes and (self.every is None or t >= self.next_time * (1 - 1e-12)):
+            self.sample(t, state)
+
+    def sample(self, t: float, state) -> None:
+        """One row at time t from the owned rows of ``state`` (collective)."""
+        rows = {f: state.owned(f) for f in self.fields}
+        parts = [pr.contributions(rows) for pr in self.probes]
+        gathered = self.comm.gather(parts) if self.comm.size > 1 else [parts]
+        if self.comm.rank == 0:
+            values = [repr(float(t))]
+            for k, pr in enumerate(self.probes):
+                ids = np.concatenate([g[k][0] for g in gathered])
+                vals = np.concatenate([g[k][1] for g in gathered])
+                values += [repr(float(v)) for v in pr.combine(vals[np.argsort(ids, kind="stable")])]
+            self.file.write(",".join(values) + "\n")
+            self.file.flush()
+        self.next_time = next_time(t, self.every)
+
+    def close(self) -> None:
+        if self.file is not None:
+            self.file.close()
+            self.file = None
+
+
+def next_time(t: float, every: float | None, start: float = 0.0) -> float:
+    """The first multiple of ``every`` after t (and not before ``start - every``): when the next
+    snapshot or probe sample is due (inf: never)."""
+    if every is None:
+        return math.inf
+    t = max(t, start - every)
+    return (math.floor(t / every * (1 + 1e-12)) + 1) * every
+
+
 class OutputSchedule:
     """When a run writes: a snapshot every ``output.every`` seconds of simulated time (or every
     ``output.every_steps`` steps) from ``output.start`` on, and a checkpoint every
@@ -119,11 +210,7 @@ class OutputSchedule:
         self.next_time = self._after(t)
 
     def _after(self, t: float) -> float:
-        every = self.out["every"]
-        if every is None:
-            return math.inf
-        t = max(t, self.out["start"] - every)  # the first one due at (or just after) output.start
-        return (math.floor(t / every * (1 + 1e-12)) + 1) * every
+        return next_time(t, self.out["every"], self.out["start"])  # the first one at (or just after) start
 
     def due(self, step: int, t: float) -> tuple[bool, bool]:
         """(write a snapshot, write a checkpoint) after the step that ended at ``t``."""

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from ..io import read_snapshot
+from ..probes import free_surface_at
 from . import exact
 
 DATA = Path(__file__).resolve().parent / "data"
@@ -275,7 +276,7 @@ def wavemaker(case, run_dir) -> dict:
     for s in _window(case, run_dir, fields=["position", "kind"])[1]:
         x = s.fields["position"][s.fields["kind"] == 0]
         t.append(s.time)
-        eta.append([x[np.abs(x[:, 0] - xg) < dx, -1].max() for xg in gauges])
+        eta.append([free_surface_at(x, xg, dx) for xg in gauges])
     t, eta = np.array(t), np.array(eta)
     if len(t) < 20 or t[-1] - t[0] < 2.0 * np.pi / omega:
         raise ValueError(f"the wave gauge needs a period of snapshots at least: {len(t)} snapshots "

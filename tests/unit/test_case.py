@@ -117,6 +117,32 @@ def _cli(*args, cwd):
                           timeout=120)
 
 
+@pytest.mark.parametrize("probe, message", [
+    ({"type": "point"}, "probes.p.at: is required for a point probe"),
+    ({"type": "force", "from": [4.0, 0.0]}, "probes.p.to: is required for a force probe"),
+    ({"type": "force", "from": [4.0, 0.0], "to": [4.0, 0.0]}, "probes.p.to: must differ from 'from'"),
+    ({"type": "gauge", "x": 1.0, "at": [1.0]}, "probes.p.at: "),
+    ({"type": "sensor"}, "probes.p.type: 'sensor' is not one of"),
+])
+def test_a_bad_probe_names_its_key(probe, message):
+    d = parse_yaml(dump_case(load_case("dam_break_2d")))
+    d["probes"] = {"p": probe}
+    with pytest.raises(CaseError, match=message.replace("(", r"\(").replace(".", r"\.")):
+        validate(d)
+
+
+def test_a_probe_of_a_field_the_scene_lacks_is_refused_with_what_it_has():
+    from sph_mpi.probes import build_probes
+    from sph_mpi.scheme import build_scheme
+
+    case = load_case("dam_break_2d", ["probes.p.type=point", "probes.p.at=[1.0, 1.0]", "probes.p.field=internal_energy"])
+    with pytest.raises(CaseError, match="probes.p.field: this scene has no field 'internal_energy' .*pressure"):
+        build_probes(case, build_scheme(case).fields)
+    case = load_case("dam_break_2d", ["probes.p.type=point", "probes.p.at=[1.0, 1.0]", "probes.p.field=velocity"])
+    with pytest.raises(CaseError, match="name one of velocity.x .. velocity.y"):
+        build_probes(case, build_scheme(case).fields)
+
+
 def test_tasks_started_as_singletons_are_refused_before_anything_is_written(tmp_path):
     """srun with a plugin the MPI library does not speak starts N singletons (MPICH does): each
     would write the same run into one folder."""

@@ -88,3 +88,9 @@ def test_subcommands_register_themselves_with_the_cli():
     assert set(SUBCOMMANDS) == {"plot", "study", "stability"}
     graph = import_graph()
     assert not any("sph_mpi.cli" in graph[m] for m in ("sph_mpi.plot", "sph_mpi.study", "sph_mpi.stability"))
+
+
+def test_the_driver_stays_a_facade_and_no_module_grows_past_500_lines():
+    sizes = {name: len(path.read_text().splitlines()) for name, path in _modules().items()}
+    assert sizes["sph_mpi.driver"] < 250, sizes["sph_mpi.driver"]
+    assert max(sizes.values()) <= 500, max(sizes.items(), key=lambda kv: kv[1])

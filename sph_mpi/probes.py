@@ -1,0 +1,185 @@
+"""Probes: what a run measures while it runs, the way experiments measure (``probes:`` of a case).
+
+    point    a field at a point, by the Shepard-normalised SPH interpolation over the liquid
+                 f(X) = sum_j f_j V_j W(X - x_j) / sum_j V_j W(X - x_j),   V_j = m_j / rho_j
+             (a pressure sensor on a wall: a point on its face; NaN while no liquid reaches it)
+    gauge    the free-surface elevation at an abscissa: the highest liquid particle within dx of
+             the vertical line there (2D)
+    front    the surge front: the largest x of liquid within 2 dx of the floor
+    force    the force of the liquid's pressure on a wall segment (2D, per metre of depth) and its
+             moment about a point: F = sum_k p(X_k) dl n, p at the midpoints X_k of equal pieces
+             dl of the segment by the interpolation above, n the normal to the right of the walk
+             from ``from`` to ``to`` (walk with the liquid on your left: the force pushes right).
+             The viscous traction is left out (for water it is 1e-4 of the pressure force and less).
+
+A probe is a pure function of this rank's owned rows: :meth:`Probe.contributions` gives the ids of
+the rows that count and what each adds; :meth:`Probe.combine` turns every rank's contributions,
+put in the order of the particle ids, into the probe's values. The sums therefore run in one
+order whatever the number of ranks, and probes.csv is bitwise the same on any of them.
+:class:`sph_mpi.run_folder.ProbeLog` gathers, combines and writes.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+from .errors import CaseError
+from .fields import FIELDS, FLUID, VECTOR
+from .kernels import get_kernel
+
+
+def at_gauge(x: np.ndarray, x_gauge: float, dx: float) -> np.ndarray:
+    """Which of the positions ``x`` a wave gauge at ``x_gauge`` sees: those within dx of its line."""
+    return np.abs(x[:, 0] - x_gauge) < dx
+
+
+def free_surface_at(x: np.ndarray, x_gauge: float, dx: float) -> float:
+    """The elevation of the highest of the liquid positions ``x`` a gauge at ``x_gauge`` sees
+    (-inf where it sees none): the wave gauge of the probes and of the wavemaker metric."""
+    near = at_gauge(x, x_gauge, dx)
+    return float(x[near, -1].max()) if near.any() else -np.inf
+
+
+class Probe(ABC):
+    """One probe: ``name``, its ``columns`` (label, unit) and the ``fields`` it reads."""
+
+    fields = ("id", "kind", "x")
+
+    def __init__(self, name: str, columns: list[tuple[str, str]]):
+        self.name, self.columns = name, columns
+
+    @abstractmethod
+    def contributions(self, rows: dict) -> tuple[np.ndarray, np.ndarray]:
+        """(ids, values): the owned rows that count and one row of values each."""
+
+    @abstractmethod
+    def combine(self, values: np.ndarray) -> list[float]:
+        """The probe's values from every rank's contributions, in the order of the ids."""
+
+
+class _Interpolation(Probe, ABC):
+    """Shepard interpolation of one field over the liquid at points X_k: contributions
+    (f_j V_j W_jk, V_j W_jk) for each point."""
+
+    def __init__(self, name, columns, field: str, component: int | None, points: np.ndarray, kernel, h: float):
+        super().__init__(name, columns)
+        self.field, self.component, self.points = field, component, np.atleast_2d(points)
+        self.kernel, self.h, self.reach = kernel, h, kernel.support(h)
+        self.fields = ("id", "kind", "x", "m", "rho", field)
+
+    def contributions(self, rows):
+        x = rows["x"]
+        lo, hi = self.points.min(axis=0) - self.reach, self.points.max(axis=0) + self.reach
+        box = np.flatnonzero((rows["kind"] == FLUID) & np.all((x >= lo) & (x <= hi), axis=1))  # cheap first cut
+        d = np.linalg.norm(x[box][None, :, :] - self.points[:, None, :], axis=2)  # (points, candidates)
+        keep = (d < self.reach).any(axis=0)
+        near, d = box[keep], d[:, keep]
+        f = rows[self.field][near]
+        if self.component is not None:
+            f = f[:, self.component]
+        vw = (rows["m"][near] / rows["rho"][near])[None, :] * self.kernel.w(d, self.h)  # V_j W_jk
+        return rows["id"][near], np.concatenate([(f[None, :] * vw).T, vw.T], axis=1)
+
+    def interpolated(self, values) -> np.ndarray:
+        k = len(self.points)
+        num, den = values[:, :k].sum(axis=0), values[:, k:].sum(axis=0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(den > 0.0, num / den, np.nan)
+
+
+class PointProbe(_Interpolation):
+    def combine(self, values):
+        return [float(self.interpolated(values)[0])]
+
+
+class ForceProbe(_Interpolation):
+    """Pressure force and moment on a 2D segment, per metre of depth."""
+
+    def __init__(self, name, start, end, pieces: int, about, kernel, h: float):
+        start, end = np.asarray(start, float), np.asarray(end, float)
+        s = (np.arange(pieces) + 0.5) / pieces
+        points = start[None, :] + s[:, None] * (end - start)[None, :]
+        super().__init__(name, [(f"{name}.fx", "N/m"), (f"{name}.fy", "N/m"), (f"{name}.mz", "N m/m")],
+                         "p", None, points, kernel, h)
+        tangent = end - start
+        self.dl = float(np.linalg.norm(tangent)) / pieces
+        self.normal = np.array([tangent[1], -tangent[0]]) / np.linalg.norm(tangent)  # right of the walk
+        self.about = np.asarray(about if about is not None else start, float)
+
+    def combine(self, values):
+        p = np.nan_to_num(self.interpolated(values), nan=0.0)  # a dry piece carries no pressure
+        f = (p * self.dl)[:, None] * self.normal[None, :]     # (pieces, 2)
+        r = self.points - self.about[None, :]
+        return [float(f[:, 0].sum()), float(f[:, 1].sum()), float((r[:, 0] * f[:, 1] - r[:, 1] * f[:, 0]).sum())]
+
+
+class GaugeProbe(Probe):
+    def __init__(self, name, x_gauge: float, dx: float):
+        super().__init__(name, [(name, "m")])
+        self.x_gauge, self.dx = x_gauge, dx
+
+    def contributions(self, rows):
+        x = rows["x"]
+        near = (rows["kind"] == FLUID) & at_gauge(x, self.x_gauge, self.dx)
+        return rows["id"][near], x[near][:, -1:]
+
+    def combine(self, values):
+        return [float(values[:, 0].max()) if len(values) else np.nan]  # dry: NaN
+
+
+class FrontProbe(Probe):
+    def __init__(self, name, floor: float, dx: float):
+        super().__init__(name, [(name, "m")])
+        self.floor, self.dx = floor, dx
+
+    def contributions(self, rows):
+        x = rows["x"]
+        low = (rows["kind"] == FLUID) & (x[:, -1] < self.floor + 2.0 * self.dx)
+        return rows["id"][low], x[low][:, :1]
+
+    def combine(self, values):
+        return [float(values[:, 0].max()) if len(values) else np.nan]
+
+
+_COMPONENTS = {"x": 0, "y": 1, "z": 2}
+
+
+def build_probes(case: dict, state_fields) -> list[Probe]:
+    """The case's probes, checked against the fields this scene carries."""
+    dim, probes = case["dim"], []
+    dx = case["length"] / case["resolution"]
+    ph = case["physics"]
+    h = (ph["gas"]["eta"] if ph["scheme"] == "gas" else ph["h_factor"]) * dx
+    kernel = get_kernel(ph["kernel"], dim)
+    by_dataset = {FIELDS[f].dataset: f for f in state_fields}
+    for name, pr in case.get("probes", {}).items():
+        path, kind = f"probes.{name}", pr["type"]
+        if kind in ("gauge", "force") and dim != 2:
+            raise CaseError(f"{path}.type: a {kind} probe is a 2D probe (this case is {dim}D)")
+        if kind == "point":
+            dataset, _, comp = pr["field"].partition(".")
+            f = by_dataset.get(dataset)
+            if f is None:
+                raise CaseError(f"{path}.field: this scene has no field {dataset!r} "
+                                f"(it has {', '.join(sorted(by_dataset))})")
+            vector = FIELDS[f].shape == VECTOR
+            if vector != bool(comp) or (comp and _COMPONENTS.get(comp, dim) >= dim):
+                want = f"one of {dataset}.x .. {dataset}.{'xyz'[dim - 1]}" if vector else f"{dataset} (a scalar)"
+                raise CaseError(f"{path}.field: {pr['field']!r}: name {want}")
+            probes.append(PointProbe(name, [(name, FIELDS[f].unit)], f, _COMPONENTS[comp] if comp else None,
+                                     np.asarray(pr["at"], float), kernel, h))
+        elif kind == "gauge":
+            probes.append(GaugeProbe(name, float(pr["x"]), dx))
+        elif kind == "front":
+            floor = pr["floor"]
+            if floor is None:
+                blocks = [b for b in case["particles"] if b["type"] == "fluid_block"]
+                if not blocks:
+                    raise CaseError(f"{path}.floor: is required where the case has no fluid_block")
+                floor = min(b["lo"][-1] for b in blocks)
+            probes.append(FrontProbe(name, float(floor), dx))
+        else:
+            probes.append(ForceProbe(name, pr["from"], pr["to"], pr["points"], pr["about"], kernel, h))
+    return probes

@@ -1,0 +1,59 @@
+"""Probes (probes.csv): bitwise on any number of ranks, continuous across a restart on another
+rank count, and what they measure in a tank at rest."""
+
+import numpy as np
+import pytest
+from conftest import run_cli
+
+pytestmark = pytest.mark.mpi
+# every step sampled: any difference between rank counts shows at once
+DAM = ["dam_break_2d", "--set", "output.every=null", "--set", "output.probes_every=null"]
+
+
+@pytest.mark.parametrize("ranks", [2, 3])
+def test_probes_are_bitwise_the_same_on_any_number_of_ranks(tmp_path, ranks):
+    run_cli(1, *DAM, "--steps", "120", "--output", tmp_path / "one", "-q")
+    run_cli(ranks, *DAM, "--steps", "120", "--output", tmp_path / "many", "-q")
+    one = (tmp_path / "one" / "probes.csv").read_text()
+    assert one == (tmp_path / "many" / "probes.csv").read_text()
+    lines = one.splitlines()
+    assert lines[0] == ("time [s],front [m],wall_sensor [Pa],far_wall.fx [N/m],far_wall.fy [N/m],far_wall.mz [N m/m],"
+                        "level_mid [m]")
+    assert len(lines) == 1 + 121  # t = 0 and every step
+
+
+def test_probes_continue_across_a_restart_on_another_rank_count_without_gaps_or_repeats(tmp_path):
+    """The first run goes 50 steps past its checkpoint at 100; the restart on 3 ranks drops those
+    rows and takes them again: the file equals one uninterrupted run's."""
+    run_cli(2, *DAM, "--steps", "200", "--output", tmp_path / "whole", "-q")
+    part = tmp_path / "part"
+    run_cli(2, *DAM, "--steps", "150", "--set", "output.checkpoint_every=100", "--output", part, "-q")
+    assert len((part / "probes.csv").read_text().splitlines()) == 1 + 151
+    run_cli(3, *DAM, "--steps", "100", "--restart", part / "checkpoint_000100.h5", "-q")
+    assert (part / "probes.csv").read_text() == (tmp_path / "whole" / "probes.csv").read_text()
+    r = run_cli(1, "plot", part, "--probes", "front", "far_wall", "--out", tmp_path / "p.png")
+    assert (tmp_path / "p.png").stat().st_size > 10_000, r
+    r = run_cli(1, "plot", part, "--probes", "nothere", check=False)
+    assert r.returncode == 2 and "no probe named nothere" in r.stderr and "front" in r.stderr
+
+
+def test_a_tank_at_rest_pushes_on_its_wall_with_the_hydrostatic_force(tmp_path):
+    """Time means over the last 0.64 s, through the acoustic ringing: the force on the right wall
+    against rho0 g H^2 / 2 = 4905 N/m, its moment about the floor against -rho0 g H^3 / 6, the
+    pressure dx above the floor against rho0 g (H - dx). Measured: +1.15 %, +2.8 %, +0.50 %: the
+    pieces of the wall just above the surface, within the kernel's reach of the liquid, read the
+    top layer's pressure (the interpolation normalises by the liquid there is), a bias of order
+    rho0 g h over 3 h of wall that shrinks as h^2."""
+    out = tmp_path / "tank"
+    run_cli(2, "hydrostatic_tank_2d", "--output", out, "-q", timeout=300)
+    data = np.genfromtxt(out / "probes.csv", delimiter=",", names=True)
+    t = data["time_s"]
+    last = t >= t[-1] - 0.64
+    rho_g = 1000.0 * 9.81
+    fx = data["right_wallfx_Nm"][last].mean()
+    mz = data["right_wallmz_N_mm"][last].mean()
+    p = data["bottom_Pa"][last].mean()
+    assert abs(fx / (rho_g / 2) - 1) <= 0.025, fx
+    assert abs(mz / (-rho_g / 6) - 1) <= 0.055, mz
+    assert abs(p / (rho_g * 0.95) - 1) <= 0.01, p
+    assert np.all(data["right_wallfy_Nm"] == 0.0)  # a vertical wall: no vertical push
