@@ -14,26 +14,42 @@ from functools import wraps
 import numpy as np
 
 
-def by_dimension(body, make_variant, dim_position: int, flag=None):
+def by_dimension(body, make_variant, dim_position: int, flag=None, name: str | None = None, doc: str | None = None,
+                 params: str | None = None):
     """``make_variant(dim)`` builds the jitted wrapper that calls ``body`` with that constant dim;
-    the returned dispatcher takes ``body``'s arguments, ``dim`` at ``dim_position``.
+    the returned dispatcher takes ``body``'s arguments, ``dim`` at ``dim_position``. ``body`` None:
+    the variants hold the whole kernel, and ``name``, ``doc`` and ``params`` (its arguments'
+    names, ``dim`` among them) describe it.
 
-    ``flag(args) -> bool``, when given, is a second constant: ``make_variant(dim, flag)``. A
-    kernel with a rarely used path (several materials, a multiphase pressure term) is then
-    compiled without it for the common case, instead of testing for it at every pair."""
+    ``flag(args)``, when given, is more constants: a bool, ``make_variant(dim, flag)``, or a tuple
+    of bools, ``make_variant(dim, *flags)``. A kernel with a rarely used path (several materials,
+    a multiphase pressure term) is then compiled without it for the common case, instead of
+    testing for it at every pair."""
     variants = {}
 
-    @wraps(body.py_func if hasattr(body, "py_func") else body)
     def dispatch(*args):
         dim = args[dim_position]
         if not isinstance(dim, (int, np.integer)) or dim not in (1, 2, 3):
             raise TypeError(f"{dispatch.__name__}: argument {dim_position} must be the dimension 1, 2 or 3, "
                             f"not {dim!r}")
-        key = dim if flag is None else (dim, bool(flag(args)))
+        if flag is None:
+            key = dim
+        else:
+            f = flag(args)
+            key = (dim, *map(bool, f)) if isinstance(f, tuple) else (dim, bool(f))
         k = variants.get(key)
         if k is None:
             k = variants[key] = make_variant(dim) if flag is None else make_variant(*key)
         return k(*args[:dim_position], *args[dim_position + 1:])
 
+    if body is not None:
+        dispatch = wraps(body.py_func if hasattr(body, "py_func") else body)(dispatch)
+    else:
+        import inspect
+
+        dispatch.__name__ = dispatch.__qualname__ = name
+        dispatch.__doc__ = doc
+        dispatch.__signature__ = inspect.Signature(
+            [inspect.Parameter(a, inspect.Parameter.POSITIONAL_OR_KEYWORD) for a in params.split()])
     dispatch.variants = variants
     return dispatch

@@ -37,7 +37,7 @@ from numba import njit, prange
 from ..fields import FLUID
 from ..kernels import shape, shape_slope
 from ..specialise import by_dimension
-from .pairs import later_split
+from .pairs import pair_walk, scalar, vector
 
 
 @njit(inline="always")
@@ -213,46 +213,29 @@ def _gas_pair(x, v, m, rho, p, cs, h, omega, u, alpha, kind, i, j, code, dim, si
 
 
 @njit(inline="always")
-def _add_gas_terms(x, i, j, dim, row, c, dui, sig, a, du, vsig):
-    for d in range(dim):
-        a[row, d] += c * (x[i, d] - x[j, d])
-    du[row] += dui
-    if sig > vsig[row]:
-        vsig[row] = sig
+def _gas_terms(i, j, x, v, m, rho, p, cs, h, omega, u, alpha, kind, code, dim, sigma, alpha_u):
+    """(a along r_ij, du, v_sig) of i, then of j."""
+    ci, dui, cj, duj, sig = _gas_pair(x, v, m, rho, p, cs, h, omega, u, alpha, kind, i, j, code, dim, sigma, alpha_u)
+    d0 = x[i, 0] - x[j, 0]
+    d1 = x[i, 1] - x[j, 1] if dim > 1 else 0.0
+    d2 = x[i, 2] - x[j, 2] if dim > 2 else 0.0
+    return ci * d0, ci * d1, ci * d2, dui, sig, cj * d0, cj * d1, cj * d2, duj, sig
+
+
+_gas_walk = pair_walk("gas_forces", vector("a") + scalar("du") + scalar("vsig", "max"), None, pair=_gas_terms)
 
 
 @njit(inline="always")
 def _gas_forces(x, v, m, rho, p, cs, h, omega, u, alpha, kind, half, code, dim, sigma, n,
                 alpha_u, a, du, vsig):
-    """dv/dt, du/dt and v_sig of fluid rows (the module docstring's equations); the half list is
-    walked in the two phases of :mod:`.pairs`."""
-    order, pos, bounds, start, nbr = half
-    for i in prange(order.shape[0]):
+    """dv/dt, du/dt and v_sig of fluid rows (the module docstring's equations)."""
+    for i in prange(half[0].shape[0]):
         for d in range(dim):
             a[i, d] = 0.0
         du[i] = 0.0
         vsig[i] = cs[i]
-    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
-                j = nbr[k]
-                _, _, cj, duj, sig = _gas_pair(x, v, m, rho, p, cs, h, omega, u, alpha, kind, i, j, code, dim, sigma,
-                                               alpha_u)
-                _add_gas_terms(x, i, j, dim, j, cj, duj, sig, a, du, vsig)
-    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            split = later_split(start, nbr, pos, q, b)
-            for k in range(start[q], start[q + 1]):
-                j = nbr[k]
-                ci, dui, cj, duj, sig = _gas_pair(x, v, m, rho, p, cs, h, omega, u, alpha, kind, i, j, code, dim,
-                                                  sigma, alpha_u)
-                _add_gas_terms(x, i, j, dim, i, ci, dui, sig, a, du, vsig)
-                if k < split:  # a partner in the next slab got its terms in phase 1
-                    _add_gas_terms(x, i, j, dim, j, cj, duj, sig, a, du, vsig)
+    _gas_walk(half, a=a, du=du, vsig=vsig, x=x, v=v, m=m, rho=rho, p=p, cs=cs, h=h, omega=omega, u=u, alpha=alpha,
+              kind=kind, code=code, dim=dim, sigma=sigma, alpha_u=alpha_u)
 
 
 @njit(cache=True)

@@ -23,7 +23,7 @@ from numba import njit, prange
 
 from ..fields import FLUID
 from ..kernels import shape, slope_over_q
-from .pairs import later_split
+from .pairs import columns, pair_walk, vector
 
 
 @njit(inline="always")
@@ -47,47 +47,35 @@ def _shift_pair(x, m, rho, kind, i, j, code, dim, fac_w, fac_g, inv_h, R, w_dx):
 
 
 @njit(inline="always")
-def _add_shift(acc, x, i, j, row, plain, clump, r2, sign, dim):
-    """acc[row] += the pair's terms: (grad C with anti-clumping, plain grad C, div r) along
-    sign r_ij (+1 for row i, -1 for row j)."""
-    for d in range(dim):
-        dd = sign * (x[i, d] - x[j, d])
-        acc[row, d] += plain * clump * dd
-        acc[row, 3 + d] += plain * dd
-    acc[row, 6] -= plain * r2
+def _shift_terms(i, j, x, m, rho, kind, code, dim, fac_w, fac_g, inv_h, R, w_dx):
+    """(grad C with anti-clumping, plain grad C, div r) of i along r_ij, then of j along r_ji."""
+    clump, plain_i, plain_j, r2 = _shift_pair(x, m, rho, kind, i, j, code, dim, fac_w, fac_g, inv_h, R, w_dx)
+    d0 = x[i, 0] - x[j, 0]
+    d1 = x[i, 1] - x[j, 1] if dim > 1 else 0.0
+    d2 = x[i, 2] - x[j, 2] if dim > 2 else 0.0
+    e0, e1, e2 = -d0, -d1, -d2  # r_ji
+    return (plain_i * clump * d0, plain_i * clump * d1, plain_i * clump * d2, plain_i * d0, plain_i * d1,
+            plain_i * d2, -plain_i * r2,
+            plain_j * clump * e0, plain_j * clump * e1, plain_j * clump * e2, plain_j * e0, plain_j * e1,
+            plain_j * e2, -plain_j * r2)
+
+
+_shift_walk = pair_walk("shifting_velocity", vector("acc", 0) + vector("acc", 3) + columns("acc", 6), None,
+                        pair=_shift_terms)
 
 
 @njit(cache=True, parallel=True)
 def shifting_velocity(x, v, m, rho, kind, half, code, dim, sigma, h, n, dx, A, R, surface, acc, vs):
     """v_s of fluid rows [0, n); ``acc`` (rows, 7) is scratch for the sums."""
-    order, pos, bounds, start, nbr = half
     fac_w = sigma / h**dim
     fac_g = sigma / h ** (dim + 2)  # grad W = fac_g (f'(q) / q) r_ij
     inv_h = 1.0 / h
     w_dx = fac_w * shape(code, dim, dx * inv_h)
-    for i in prange(order.shape[0]):
+    for i in prange(half[0].shape[0]):
         for c in range(7):
             acc[i, c] = 0.0
-    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
-                j = nbr[k]
-                clump, _, plain_j, r2 = _shift_pair(x, m, rho, kind, i, j, code, dim, fac_w, fac_g, inv_h, R, w_dx)
-                _add_shift(acc, x, i, j, j, plain_j, clump, r2, -1.0, dim)
-    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            split = later_split(start, nbr, pos, q, b)
-            for k in range(start[q], start[q + 1]):
-                j = nbr[k]
-                clump, plain_i, plain_j, r2 = _shift_pair(x, m, rho, kind, i, j, code, dim, fac_w, fac_g, inv_h,
-                                                          R, w_dx)
-                _add_shift(acc, x, i, j, i, plain_i, clump, r2, 1.0, dim)
-                if k < split:  # a partner in the next slab got its terms in phase 1
-                    _add_shift(acc, x, i, j, j, plain_j, clump, r2, -1.0, dim)
+    _shift_walk(half, acc=acc, x=x, m=m, rho=rho, kind=kind, code=code, dim=dim, fac_w=fac_w, fac_g=fac_g,
+                inv_h=inv_h, R=R, w_dx=w_dx)
     for i in prange(n):
         for d in range(dim):
             vs[i, d] = 0.0

@@ -25,79 +25,54 @@ from numba import njit, prange
 from ..fields import FLUID
 from ..kernels import shape, slope_over_q
 from ..specialise import by_dimension
-from .pairs import add_vector, later_split, separation, shape_of_pair
+from .pairs import columns, pair_walk, scalar, separation, shape_of_pair, vector
+
+
+@njit(inline="always")
+def _fluid(row, kind):
+    return kind[row] == FLUID
+
+
+@njit(inline="always")
+def _shape_terms(i, j, x, code, dim, inv_h):
+    w = shape_of_pair(x, i, j, code, dim, inv_h)
+    return w, w
+
+
+_number_walk = pair_walk("number_density", scalar("rho"), None, pair=_shape_terms, receives=_fluid)
 
 
 @njit(cache=True, parallel=True)
 def number_density(x, m, kind, half, code, dim, sigma, h, n, rho):
     """rho_i = m_i sum_j W_ij on fluid rows (i itself included): the density of the particle
     arrangement itself."""
-    order, pos, bounds, start, nbr = half
-    inv_h = 1.0 / h
     w0 = shape(code, dim, 0.0)
-    for i in prange(order.shape[0]):
+    for i in prange(half[0].shape[0]):
         if kind[i] == FLUID:
             rho[i] = w0
-    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
-                j = nbr[k]
-                if kind[j] == FLUID:
-                    rho[j] += shape_of_pair(x, i, j, code, dim, inv_h)
-    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            split = later_split(start, nbr, pos, q, b)
-            s = rho[i]
-            for k in range(start[q], start[q + 1]):
-                j = nbr[k]
-                w = shape_of_pair(x, i, j, code, dim, inv_h)
-                s += w
-                if k < split and kind[j] == FLUID:
-                    rho[j] += w
-            if kind[i] == FLUID:
-                rho[i] = s
+    _number_walk(half, rho=rho, x=x, code=code, dim=dim, inv_h=1.0 / h, kind=kind)
     fac = sigma / h**dim
     for i in prange(n):
         if kind[i] == FLUID:
             rho[i] *= m[i] * fac
 
 
+@njit(inline="always")
+def _pressure_count_terms(i, j, p):
+    return p[j], 1.0, p[i], 1.0
+
+
+_mean_walk = pair_walk("neighbour_mean_pressure", columns("out", 0, 1), None, pair=_pressure_count_terms)
+
+
 @njit(cache=True, parallel=True)
 def neighbour_mean_pressure(p, half, n, out):
     """out_i = mean of p over i and its neighbours (rows [0, n)); ``out`` (rows, 2) is also the
     scratch of the sum and the count."""
-    order, pos, bounds, start, nbr = half
-    for i in prange(order.shape[0]):
+    for i in prange(half[0].shape[0]):
         out[i, 0] = p[i]
         out[i, 1] = 1.0
-    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
-                j = nbr[k]
-                out[j, 0] += p[i]
-                out[j, 1] += 1.0
-    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            split = later_split(start, nbr, pos, q, b)
-            s = out[i, 0]
-            c = out[i, 1]
-            for k in range(start[q], start[q + 1]):
-                j = nbr[k]
-                s += p[j]
-                c += 1.0
-                if k < split:
-                    out[j, 0] += p[i]
-                    out[j, 1] += 1.0
-            out[i, 0] = s
-            out[i, 1] = c
+    _mean_walk(half, out=out, p=p)
     for i in prange(n):
         out[i, 0] /= out[i, 1]
 
@@ -123,7 +98,7 @@ def _a_dot_r(v, vt, rho_k, k, d0, d1, d2, dim):
 
 
 @njit(inline="always")
-def _tvf_pair(x, v, vt, vw, rho, v2, p, pavg, kind, i, j, code, dim, fac_h, inv_h, nu, p_background,
+def _tvf_pair(i, j, x, v, vt, vw, rho, v2, p, pavg, kind, code, dim, fac_h, inv_h, nu, p_background,
               wall_viscous, subtract_average):
     """One pair's terms: (m a, m a_b) of i, then of j, each (d0, d1, d2); zero for a row that is
     not fluid. Divided by the row's mass at the end."""
@@ -174,6 +149,9 @@ def _tvf_pair(x, v, vt, vw, rho, v2, p, pavg, kind, i, j, code, dim, fac_h, inv_
             -kj * (f_j * d0 + c0), -kj * (f_j * d1 + c1), -kj * (f_j * d2 + c2), -bj * d0, -bj * d1, -bj * d2)
 
 
+_tvf_walk = pair_walk("momentum_tvf", vector("a") + vector("at"), None, pair=_tvf_pair)
+
+
 @njit(inline="always")
 def _momentum_tvf(x, v, vt, vw, m, rho, v2, p, pavg, kind, half, code, dim, sigma, h, n,
                   nu, p_background, wall_viscous, subtract_average, gravity, a, at):
@@ -186,58 +164,13 @@ def _momentum_tvf(x, v, vt, vw, m, rho, v2, p, pavg, kind, half, code, dim, sigm
     arrangement. The pair force is no longer antisymmetric, so momentum is conserved only to
     that error.
     """
-    order, pos, bounds, start, nbr = half
-    fac_h = sigma / h ** (dim + 2)
-    inv_h = 1.0 / h
-    for i in prange(order.shape[0]):
+    for i in prange(half[0].shape[0]):
         for d in range(dim):
             a[i, d] = 0.0
             at[i, d] = 0.0
-    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
-                j = nbr[k]
-                _, _, _, _, _, _, aj0, aj1, aj2, bj0, bj1, bj2 = _tvf_pair(
-                    x, v, vt, vw, rho, v2, p, pavg, kind, i, j, code, dim, fac_h, inv_h, nu, p_background,
-                    wall_viscous, subtract_average)
-                add_vector(a, j, dim, aj0, aj1, aj2)
-                add_vector(at, j, dim, bj0, bj1, bj2)
-    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            split = later_split(start, nbr, pos, q, b)
-            # scalar accumulators: arrays would allocate per particle
-            a0 = a[i, 0]
-            a1 = a[i, 1] if dim > 1 else 0.0
-            a2 = a[i, 2] if dim > 2 else 0.0
-            b0 = at[i, 0]
-            b1 = at[i, 1] if dim > 1 else 0.0
-            b2 = at[i, 2] if dim > 2 else 0.0
-            for k in range(start[q], start[q + 1]):
-                j = nbr[k]
-                ai0, ai1, ai2, bi0, bi1, bi2, aj0, aj1, aj2, bj0, bj1, bj2 = _tvf_pair(
-                    x, v, vt, vw, rho, v2, p, pavg, kind, i, j, code, dim, fac_h, inv_h, nu, p_background,
-                    wall_viscous, subtract_average)
-                a0 += ai0
-                a1 += ai1
-                a2 += ai2
-                b0 += bi0
-                b1 += bi1
-                b2 += bi2
-                if k < split:  # a partner in the next slab got its terms in phase 1
-                    add_vector(a, j, dim, aj0, aj1, aj2)
-                    add_vector(at, j, dim, bj0, bj1, bj2)
-            a[i, 0] = a0
-            at[i, 0] = b0
-            if dim > 1:
-                a[i, 1] = a1
-                at[i, 1] = b1
-            if dim > 2:
-                a[i, 2] = a2
-                at[i, 2] = b2
+    _tvf_walk(half, a=a, at=at, x=x, v=v, vt=vt, vw=vw, rho=rho, v2=v2, p=p, pavg=pavg, kind=kind, code=code, dim=dim,
+              fac_h=sigma / h ** (dim + 2), inv_h=1.0 / h, nu=nu, p_background=p_background,
+              wall_viscous=wall_viscous, subtract_average=subtract_average)
     for i in prange(n):
         if kind[i] != FLUID:
             continue

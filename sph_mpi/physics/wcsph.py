@@ -16,42 +16,34 @@ from numba import njit, prange
 from ..fields import FLUID
 from ..kernels import shape, slope_over_q
 from ..specialise import by_dimension
-from .pairs import add_vector, later_split, separation, shape_of_pair
+from .pairs import pair_walk, scalar, separation, shape_of_pair, vector
 
 EOS_LINEAR, EOS_TAIT = 0, 1
+
+
+@njit(inline="always")
+def _fluid(row, kind):
+    return kind[row] == FLUID
+
+
+@njit(inline="always")
+def _mass_terms(i, j, x, m, code, dim, inv_h):
+    """m_j W_ij / (sigma_d h^-d) for i, m_i W_ij / (sigma_d h^-d) for j."""
+    w = shape_of_pair(x, i, j, code, dim, inv_h)
+    return m[j] * w, m[i] * w
+
+
+_density_walk = pair_walk("density_summation", scalar("rho"), None, pair=_mass_terms, receives=_fluid)
 
 
 @njit(cache=True, parallel=True)
 def density_summation(x, m, kind, half, code, dim, sigma, h, n, rho):
     """rho_i = sum_j m_j W_ij over every neighbour, walls and i itself included (fluid rows)."""
-    order, pos, bounds, start, nbr = half
-    inv_h = 1.0 / h
     w0 = shape(code, dim, 0.0)
-    for i in prange(order.shape[0]):
+    for i in prange(half[0].shape[0]):
         if kind[i] == FLUID:
             rho[i] = m[i] * w0  # its own term first
-    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
-                j = nbr[k]
-                if kind[j] == FLUID:
-                    rho[j] += m[i] * shape_of_pair(x, i, j, code, dim, inv_h)
-    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            split = later_split(start, nbr, pos, q, b)
-            s = rho[i]
-            for k in range(start[q], start[q + 1]):
-                j = nbr[k]
-                w = shape_of_pair(x, i, j, code, dim, inv_h)
-                s += m[j] * w
-                if k < split and kind[j] == FLUID:
-                    rho[j] += m[i] * w
-            if kind[i] == FLUID:
-                rho[i] = s
+    _density_walk(half, rho=rho, x=x, m=m, code=code, dim=dim, inv_h=1.0 / h, kind=kind)
     fac = sigma / h**dim
     for i in prange(n):
         if kind[i] == FLUID:
@@ -102,88 +94,51 @@ def _continuity_pair(x, v, m, vol, rho, kind, mat, i, j, code, dim, fac_h, inv_h
     return (ci if fi else 0.0), (cj if fj else 0.0), (shape(code, dim, q) if with_w else 0.0)
 
 
+_CONTINUITY_DOC = """d rho_i / dt = sum_j m_j (v_i - v_j) . grad_i W_ij  [+ delta-SPH diffusion]  (fluid rows).
+
+With delta > 0, the density diffusion of Molteni & Colagrossi (2009) with the hydrostatic
+correction of Fourtakas et al. (2019), on fluid-fluid pairs:
+    + delta h c0 sum_j 2 (rho_j - rho_i - rho^H_ji) (r_ji . grad_i W_ij) / (r^2 + eta^2) V_j
+where rho^H_ji = rho0 g . (r_j - r_i) / c0^2 is the density difference hydrostatic equilibrium
+needs between j and i, so a fluid at rest under gravity is not diffused away from it. (For
+the Tait EOS the exact difference rho0 [(1 + rho0 g . r_ji / B)^(1/gamma) - 1] differs from
+this by about (gamma - 1) g r / (2 c0^2) of itself over a kernel's reach -- 1e-3 of rho^H,
+1e-7 rho0, in the bundled dam break -- and would cost a pow per pair.) With several
+materials (``mat``, codes into the tables ``c0_t`` and ``rho0_t``) each pair of one material
+diffuses with that material's c0 and rho0, and a pair of two materials does not diffuse.
+
+With ``with_number_density`` the same pass also gives rhon_i = m_i sum_j W_ij (the
+transport-velocity formulation's particle volumes) of fluid rows, sparing a second walk of
+the neighbours; a wall row gets its own rho (its dummy particle's volume m / rho).
+
+``vol`` is scratch for V = m / rho of every row (a division per row, not two per pair); it
+may be empty without the diffusion and with one material. With several materials the
+continuity sum is rho_i sum_j V_j v_ij . grad_i W_ij (Colagrossi & Landrini 2003), a wall
+row's V its lattice volume m / rho0.
+"""
+
+
 @njit(inline="always")
-def _continuity(x, v, m, rho, kind, mat, half, code, dim, sigma, h, n,
-                delta, c0_t, rho0_t, gravity, drho, with_number_density, rhon, vol, several):
-    """d rho_i / dt = sum_j m_j (v_i - v_j) . grad_i W_ij  [+ delta-SPH diffusion]  (fluid rows).
+def _rate_terms(i, j, x, v, m, vol, rho, kind, mat, code, dim, fac_h, inv_h, eta2, dch0, hydro0, dch_t, hydro_t,
+                several, gravity):
+    """d rho / dt of i and of j."""
+    ci, cj, _ = _continuity_pair(x, v, m, vol, rho, kind, mat, i, j, code, dim, fac_h, inv_h, eta2, dch0, hydro0,
+                                 dch_t, hydro_t, several, gravity, False)
+    return ci, cj
 
-    With delta > 0, the density diffusion of Molteni & Colagrossi (2009) with the hydrostatic
-    correction of Fourtakas et al. (2019), on fluid-fluid pairs:
-        + delta h c0 sum_j 2 (rho_j - rho_i - rho^H_ji) (r_ji . grad_i W_ij) / (r^2 + eta^2) V_j
-    where rho^H_ji = rho0 g . (r_j - r_i) / c0^2 is the density difference hydrostatic equilibrium
-    needs between j and i, so a fluid at rest under gravity is not diffused away from it. (For
-    the Tait EOS the exact difference rho0 [(1 + rho0 g . r_ji / B)^(1/gamma) - 1] differs from
-    this by about (gamma - 1) g r / (2 c0^2) of itself over a kernel's reach -- 1e-3 of rho^H,
-    1e-7 rho0, in the bundled dam break -- and would cost a pow per pair.) With several
-    materials (``mat``, codes into the tables ``c0_t`` and ``rho0_t``) each pair of one material
-    diffuses with that material's c0 and rho0, and a pair of two materials does not diffuse.
 
-    With ``with_number_density`` the same pass also gives rhon_i = m_i sum_j W_ij (the
-    transport-velocity formulation's particle volumes) of fluid rows, sparing a second walk of
-    the neighbours; a wall row gets its own rho (its dummy particle's volume m / rho).
+@njit(inline="always")
+def _rate_and_number_terms(i, j, x, v, m, vol, rho, kind, mat, code, dim, fac_h, inv_h, eta2, dch0, hydro0, dch_t,
+                           hydro_t, several, gravity):
+    """d rho / dt and W_ij / (sigma_d h^-d) of i and of j (the number density: fluid rows only)."""
+    ci, cj, w = _continuity_pair(x, v, m, vol, rho, kind, mat, i, j, code, dim, fac_h, inv_h, eta2, dch0, hydro0,
+                                 dch_t, hydro_t, several, gravity, True)
+    return ci, (w if kind[i] == FLUID else 0.0), cj, (w if kind[j] == FLUID else 0.0)
 
-    ``vol`` is scratch for V = m / rho of every row (a division per row, not two per pair); it
-    may be empty without the diffusion and with one material. With several materials the
-    continuity sum is rho_i sum_j V_j v_ij . grad_i W_ij (Colagrossi & Landrini 2003), a wall
-    row's V its lattice volume m / rho0.
-    """
-    order, pos, bounds, start, nbr = half
-    fac_h = sigma / h ** (dim + 2)
-    inv_h = 1.0 / h
-    eta2 = 0.01 * h * h
-    dch_t = np.empty(c0_t.shape[0])
-    hydro_t = np.empty(c0_t.shape[0])
-    for k in range(c0_t.shape[0]):
-        dch_t[k] = delta * h * c0_t[k]
-        hydro_t[k] = rho0_t[k] / (c0_t[k] * c0_t[k])
-    dch0 = dch_t[0]  # material 0's, in registers (one material: the only ones)
-    hydro0 = hydro_t[0]
-    w0 = shape(code, dim, 0.0)
-    for i in prange(order.shape[0]):
-        drho[i] = 0.0
-        if delta > 0.0 or several:  # a wall's volume: its lattice cell m / rho0 (walls carry material 0's rho0)
-            vol[i] = m[i] / (rho[i] if kind[i] == FLUID or not several else rho0_t[0])
-        if with_number_density:
-            # the particle's own W(0) first; a wall row's volume is its own density's (its lattice
-            # cell, the wall state's rho at the last evaluation): walls sum no number density
-            rhon[i] = w0 if kind[i] == FLUID else rho[i]
-    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
-                j = nbr[k]
-                ci, cj, w = _continuity_pair(x, v, m, vol, rho, kind, mat, i, j, code, dim, fac_h, inv_h, eta2,
-                                             dch0, hydro0, dch_t, hydro_t, several, gravity, with_number_density)
-                drho[j] += cj
-                if with_number_density and kind[j] == FLUID:
-                    rhon[j] += w
-    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            split = later_split(start, nbr, pos, q, b)
-            fi = kind[i] == FLUID
-            s = drho[i]
-            sw = rhon[i] if with_number_density else 0.0
-            for k in range(start[q], start[q + 1]):
-                j = nbr[k]
-                ci, cj, w = _continuity_pair(x, v, m, vol, rho, kind, mat, i, j, code, dim, fac_h, inv_h, eta2,
-                                             dch0, hydro0, dch_t, hydro_t, several, gravity, with_number_density)
-                s += ci
-                sw += w
-                if k < split:  # a partner in the next slab got its terms in phase 1
-                    drho[j] += cj
-                    if with_number_density and kind[j] == FLUID:
-                        rhon[j] += w
-            drho[i] = s
-            if with_number_density and fi:
-                rhon[i] = sw
-    if with_number_density:
-        fac_w = sigma / h**dim
-        for i in prange(n):
-            if kind[i] == FLUID:
-                rhon[i] *= m[i] * fac_w
+
+_continuity_walk = pair_walk("continuity", scalar("drho"), None, pair=_rate_terms)
+_continuity_number_walk = pair_walk("continuity_number_density", scalar("drho") + scalar("rhon"), None,
+                                    pair=_rate_and_number_terms)
 
 
 @njit(cache=True, parallel=True)
@@ -250,7 +205,7 @@ def volume_mass(m, rho, kind, rho0_wall, n, out):
 
 
 @njit(inline="always")
-def _momentum_pair(x, v, vw, m, rho, p, prho2, irho, kind, i, j, code, dim, fac_h, inv_h, eta2, h,
+def _momentum_pair(i, j, x, v, vw, m, rho, p, prho2, irho, kind, code, dim, fac_h, inv_h, eta2, h,
                    alpha, beta, c0, nu, wall_viscous, multiphase):
     """One pair's accelerations of i and of j (zero for a row that is not fluid).
 
@@ -303,73 +258,31 @@ def _momentum_pair(x, v, vw, m, rho, p, prho2, irho, kind, i, j, code, dim, fac_
     return mj * f0, mj * f1, mj * f2, -mi * f0, -mi * f1, -mi * f2
 
 
-@njit(inline="always")
-def _momentum(x, v, vw, m, rho, p, prho2, irho, kind, half, code, dim, sigma, h, n,
-              alpha, beta, c0, nu, wall_viscous, multiphase, gravity, a):
-    """dv_i/dt for fluid rows (the course notes' symmetric pressure force, plus viscosity):
+_MOMENTUM_DOC = """dv_i/dt for fluid rows (the course notes' symmetric pressure force, plus viscosity):
 
-        - sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2 + Pi_ij) grad_i W_ij              pressure
-        + sum_j m_j nu (rho_i + rho_j) / (rho_i rho_j) (r_ij . grad_i W_ij) / (r^2 + eta^2) v_ij
-                                                        laminar viscosity (Morris et al. 1997)
-        + g                                                                        body force
+    - sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2 + Pi_ij) grad_i W_ij              pressure
+    + sum_j m_j nu (rho_i + rho_j) / (rho_i rho_j) (r_ij . grad_i W_ij) / (r^2 + eta^2) v_ij
+                                                    laminar viscosity (Morris et al. 1997)
+    + g                                                                        body force
 
-    Pi_ij = (-alpha c0 mu_ij + beta mu_ij^2) / rho_bar_ij when v_ij . r_ij < 0, else 0, with
-    mu_ij = h v_ij . r_ij / (r^2 + eta^2) (Monaghan 1992). For a wall neighbour j the viscous
-    terms use its wall velocity vw_j (no-slip), or are left out (``wall_viscous`` False:
-    free-slip, Adami 2012). ``prho2`` = p / rho^2 and ``irho`` = 1 / rho per row
-    (:func:`pressure_over_density2`). Every term is antisymmetric in i and j: momentum is
-    conserved to round-off.
+Pi_ij = (-alpha c0 mu_ij + beta mu_ij^2) / rho_bar_ij when v_ij . r_ij < 0, else 0, with
+mu_ij = h v_ij . r_ij / (r^2 + eta^2) (Monaghan 1992). For a wall neighbour j the viscous
+terms use its wall velocity vw_j (no-slip), or are left out (``wall_viscous`` False:
+free-slip, Adami 2012). ``prho2`` = p / rho^2 and ``irho`` = 1 / rho per row
+(:func:`pressure_over_density2`). Every term is antisymmetric in i and j: momentum is
+conserved to round-off.
 
-    ``multiphase`` (several materials): the pressure term is that of Hu & Adams (2006),
-    (1 / m_i) (V_i^2 + V_j^2) p~_ij with p~_ij = (rho_j p_i + rho_i p_j) / (rho_i + rho_j), and
-    ``m`` holds rho V per row (:func:`volume_mass`), a wall row's V being its lattice cell;
-    ``p`` is read only then.
-    """
-    order, pos, bounds, start, nbr = half
-    fac_h = sigma / h ** (dim + 2)
-    inv_h = 1.0 / h
-    eta2 = 0.01 * h * h
-    for i in prange(order.shape[0]):
-        for d in range(dim):
-            a[i, d] = 0.0
-    for t in prange(bounds.shape[0] - 1):  # phase 1: into the next slab
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            for k in range(later_split(start, nbr, pos, q, b), start[q + 1]):
-                j = nbr[k]
-                _, _, _, c0j, c1j, c2j = _momentum_pair(x, v, vw, m, rho, p, prho2, irho, kind, i, j, code, dim,
-                                                        fac_h, inv_h, eta2, h, alpha, beta, c0, nu, wall_viscous,
-                                                        multiphase)
-                add_vector(a, j, dim, c0j, c1j, c2j)
-    for t in prange(bounds.shape[0] - 1):  # phase 2: the slab's own rows
-        b = bounds[t + 1]
-        for q in range(bounds[t], b):
-            i = order[q]
-            split = later_split(start, nbr, pos, q, b)
-            # scalar accumulators: an array per particle would allocate in the hot loop
-            a0 = a[i, 0]
-            a1 = a[i, 1] if dim > 1 else 0.0
-            a2 = a[i, 2] if dim > 2 else 0.0
-            for k in range(start[q], start[q + 1]):
-                j = nbr[k]
-                c0i, c1i, c2i, c0j, c1j, c2j = _momentum_pair(x, v, vw, m, rho, p, prho2, irho, kind, i, j, code, dim,
-                                                              fac_h, inv_h, eta2, h, alpha, beta, c0, nu, wall_viscous,
-                                                              multiphase)
-                a0 += c0i
-                a1 += c1i
-                a2 += c2i
-                if k < split:  # a partner in the next slab got its terms in phase 1
-                    add_vector(a, j, dim, c0j, c1j, c2j)
-            a[i, 0] = a0
-            if dim > 1:
-                a[i, 1] = a1
-            if dim > 2:
-                a[i, 2] = a2
-    for i in prange(n):
-        if kind[i] == FLUID:
-            for d in range(dim):
-                a[i, d] += gravity[d]
+``multiphase`` (several materials): the pressure term is that of Hu & Adams (2006),
+(1 / m_i) (V_i^2 + V_j^2) p~_ij with p~_ij = (rho_j p_i + rho_i p_j) / (rho_i + rho_j), and
+``m`` holds rho V per row (:func:`volume_mass`), a wall row's V being its lattice cell;
+``p`` is read only then.
+"""
+
+
+# The walks are module globals, dimension-generic: inlined into a variant, whose dim is a
+# constant, their tests of dim fold away. (Held in the variant's closure instead, a walk would
+# change numba's cache key in every process: its dispatcher pickles with a fresh id.)
+_momentum_walk = pair_walk("momentum", vector("a"), None, pair=_momentum_pair)
 
 
 def _momentum_variant(dim, multiphase):
@@ -377,19 +290,60 @@ def _momentum_variant(dim, multiphase):
     def momentum_d(x, v, vw, m, rho, p, prho2, irho, kind, half, code, sigma, h, n, alpha, beta, c0, nu,
                    wall_viscous, multiphase_arg, gravity, a):
         # multiphase: this variant's constant (the argument chose the variant)
-        _momentum(x, v, vw, m, rho, p, prho2, irho, kind, half, code, dim, sigma, h, n, alpha, beta, c0, nu,
-                  wall_viscous, multiphase, gravity, a)
+        rows = half[0].shape[0]
+        for i in prange(rows):
+            for d in range(dim):
+                a[i, d] = 0.0
+        _momentum_walk(half, a=a, x=x, v=v, vw=vw, m=m, rho=rho, p=p, prho2=prho2, irho=irho, kind=kind, code=code,
+                       dim=dim, fac_h=sigma / h ** (dim + 2), inv_h=1.0 / h, eta2=0.01 * h * h, h=h, alpha=alpha,
+                       beta=beta, c0=c0, nu=nu, wall_viscous=wall_viscous, multiphase=multiphase)
+        for i in prange(n):
+            if kind[i] == FLUID:
+                for d in range(dim):
+                    a[i, d] += gravity[d]
     return momentum_d
 
 
-def _continuity_variant(dim, several):
+def _continuity_variant(dim, several, with_number_density):
     @njit(cache=True, parallel=True)
     def continuity_d(x, v, m, rho, kind, mat, half, code, sigma, h, n, delta, c0_t, rho0_t, gravity, drho,
-                     with_number_density, rhon, vol):
-        _continuity(x, v, m, rho, kind, mat, half, code, dim, sigma, h, n, delta, c0_t, rho0_t, gravity, drho,
-                    with_number_density, rhon, vol, several)
+                     with_number_density_arg, rhon, vol):
+        # several, with_number_density: this variant's constants (the arguments chose the variant)
+        dch_t = np.empty(c0_t.shape[0])
+        hydro_t = np.empty(c0_t.shape[0])
+        for k in range(c0_t.shape[0]):
+            dch_t[k] = delta * h * c0_t[k]
+            hydro_t[k] = rho0_t[k] / (c0_t[k] * c0_t[k])
+        w0 = shape(code, dim, 0.0)
+        for i in prange(half[0].shape[0]):
+            drho[i] = 0.0
+            if delta > 0.0 or several:  # a wall's volume: its lattice cell m / rho0 (walls carry material 0's rho0)
+                vol[i] = m[i] / (rho[i] if kind[i] == FLUID or not several else rho0_t[0])
+            if with_number_density:
+                # the particle's own W(0) first; a wall row's volume is its own density's (its lattice
+                # cell, the wall state's rho at the last evaluation): walls sum no number density
+                rhon[i] = w0 if kind[i] == FLUID else rho[i]
+        if with_number_density:
+            _continuity_number_walk(half, drho=drho, rhon=rhon, x=x, v=v, m=m, vol=vol, rho=rho, kind=kind, mat=mat,
+                                    code=code, dim=dim, fac_h=sigma / h ** (dim + 2), inv_h=1.0 / h,
+                                    eta2=0.01 * h * h, dch0=dch_t[0], hydro0=hydro_t[0], dch_t=dch_t,
+                                    hydro_t=hydro_t, several=several, gravity=gravity)
+            fac_w = sigma / h**dim
+            for i in prange(n):
+                if kind[i] == FLUID:
+                    rhon[i] *= m[i] * fac_w
+        else:
+            _continuity_walk(half, drho=drho, x=x, v=v, m=m, vol=vol, rho=rho, kind=kind, mat=mat, code=code, dim=dim,
+                             fac_h=sigma / h ** (dim + 2), inv_h=1.0 / h, eta2=0.01 * h * h, dch0=dch_t[0],
+                             hydro0=hydro_t[0], dch_t=dch_t, hydro_t=hydro_t, several=several, gravity=gravity)
     return continuity_d
 
 
-momentum = by_dimension(_momentum, _momentum_variant, 11, flag=lambda a: a[20])  # the multiphase pressure term
-continuity = by_dimension(_continuity, _continuity_variant, 8, flag=lambda a: a[5].shape[0] > 0)  # several materials
+momentum = by_dimension(None, _momentum_variant, 11, flag=lambda a: a[20],  # the multiphase pressure term
+                        name="momentum", doc=_MOMENTUM_DOC,
+                        params="x v vw m rho p prho2 irho kind half code dim sigma h n alpha beta c0 nu wall_viscous "
+                               "multiphase gravity a")
+continuity = by_dimension(None, _continuity_variant, 8, flag=lambda a: (a[5].shape[0] > 0, a[17]),  # materials, rhon
+                          name="continuity", doc=_CONTINUITY_DOC,
+                          params="x v m rho kind mat half code dim sigma h n delta c0_t rho0_t gravity drho "
+                                 "with_number_density rhon vol")

@@ -29,7 +29,7 @@ def cloud(n=500, walls=120, seed=0):
                 vw=rng.normal(size=(N, 2)), ids=np.arange(N, dtype=np.int64),
                 h=H * (0.8 + 0.2 * rng.random(N)), omega=1.0 + 0.1 * rng.random(N), alpha=rng.random(N),
                 material=np.where(kind == WALL, 0, rng.integers(0, 3, N)).astype(np.int8),
-                ab=rng.normal(size=(N, 2)))
+                ab=rng.normal(size=(N, 2)), pavg=rng.normal(size=(N, 2)))
 
 
 def half_list(c, k, slabs=1):
@@ -252,3 +252,60 @@ def test_number_density_matches_brute_force():
     fluid = c["kind"] == FLUID
     np.testing.assert_allclose(out["rho"][fluid], (c["m"] * w.sum(axis=1))[fluid], rtol=1e-12)
     assert np.array_equal(out["rho"][~fluid], c["rho"][~fluid])  # wall rows untouched
+
+
+def _walk_inputs(c, k):
+    """A value for every input name a pair function of the physics modules may take (2D), from the
+    cloud; a walk with an input not here fails the test below, which names it."""
+    p = np.abs(c["p"]) + 1.0
+    return {
+        "x": c["x"], "v": c["v"], "vw": c["vw"], "vt": c["vt"], "m": c["m"], "rho": c["rho"], "p": c["p"],
+        "kind": c["kind"], "mat": c["material"], "ab": c["ab"], "gravity": G, "code": k.code, "dim": 2,
+        "vol": c["m"] / c["rho"], "prho2": c["p"] / c["rho"] ** 2, "irho": 1 / c["rho"], "v2": (c["m"] / c["rho"]) ** 2,
+        "pavg": c["pavg"], "fac_h": k.sigma / H**4, "inv_h": 1 / H, "eta2": 0.01 * H * H, "h": H,
+        "alpha": 0.1, "beta": 0.05, "c0": 30.0, "nu": 1e-3, "wall_viscous": True, "multiphase": True,
+        "dch0": 0.1 * H * 30.0, "hydro0": 1000.0 / 900.0, "dch_t": 0.1 * H * C0S, "hydro_t": RHO0S / C0S**2,
+        "several": True, "rho0_t": RHO0S, "c0_t": C0S, "sigma": k.sigma, "fac_w": k.sigma / H**2, "fac_g": k.sigma / H**4,
+        "R": 0.2, "w_dx": 1.0, "p_background": 5.0, "subtract_average": True, "alpha_u": 1.0,
+        "cs": np.sqrt(1.4 * p / c["rho"]), "omega": c["omega"], "u": p / (0.4 * c["rho"]),
+    }
+
+
+# the inputs a gas walk takes per particle (its own smoothing lengths and viscosity switches)
+PER_PARTICLE = {"gas_forces": {"h": "h", "alpha": "alpha"}}
+
+
+def _run_walk(spec, name, c, nl, k):
+    values = _walk_inputs(c, k)
+    values.update({key: c[field] for key, field in PER_PARTICLE.get(name, {}).items()})
+    unknown = [a for a in spec["inputs"] if a not in values]
+    assert not unknown, f"walk {name}: add {unknown} to _walk_inputs"
+    n = len(c["x"])
+    out = {}
+    for a in spec["arrays"]:
+        cols = [s.column for s in spec["slots"] if s.array == a]
+        out[a] = np.zeros(n) if cols == [None] else np.zeros((n, max(cols) + 1))
+        out[a] += 0.5  # a starting value the sums must keep
+    spec["walk"](nl.half, **out, **{a: values[a] for a in spec["inputs"] if a not in out})
+    return out
+
+
+def test_every_walk_is_bitwise_the_same_for_any_row_order_and_slab_count():
+    """Every walk pair_walk made (PAIR_WALKS: no list here to forget one), fed the cloud's fields
+    by input name: row order and slab count change no bit of any sum."""
+    from sph_mpi.physics.pairs import PAIR_WALKS
+
+    assert {"momentum", "continuity", "density_summation", "wall_state", "gas_forces", "shifting_velocity",
+            "momentum_tvf", "number_density", "neighbour_mean_pressure"} <= set(PAIR_WALKS)
+    k = get_kernel("wendland_c2", 2)
+    c = cloud()
+    perm = np.random.default_rng(3).permutation(len(c["x"]))
+    cp = {f: v[perm] for f, v in c.items()}
+    cp["ids"] = c["ids"][perm]
+    for name, spec in PAIR_WALKS.items():
+        ref = _run_walk(spec, name, c, half_list(c, k), k)
+        assert any(np.any(v != 0.5) for v in ref.values()), name  # the walk did something
+        for slabs in (2, 4):
+            got = _run_walk(spec, name, cp, half_list(cp, k, slabs), k)
+            for a in ref:
+                assert np.array_equal(ref[a][perm], got[a]), f"{name}: {a} differs with {slabs} slabs, rows permuted"
