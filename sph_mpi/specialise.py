@@ -9,6 +9,7 @@ keys closures on their constants) the first time a run of that dimension calls i
 
 from __future__ import annotations
 
+import inspect
 from functools import wraps
 
 import numpy as np
@@ -27,7 +28,9 @@ def by_dimension(body, make_variant, dim_position: int, flag=None, name: str | N
     testing for it at every pair."""
     variants = {}
 
-    def dispatch(*args):
+    def dispatch(*args, **named):
+        if named:  # by name, as the stages call: a missing, unknown or repeated name is a TypeError
+            args = inspect.signature(dispatch).bind(*args, **named).args
         dim = args[dim_position]
         if not isinstance(dim, (int, np.integer)) or dim not in (1, 2, 3):
             raise TypeError(f"{dispatch.__name__}: argument {dim_position} must be the dimension 1, 2 or 3, "
@@ -45,8 +48,6 @@ def by_dimension(body, make_variant, dim_position: int, flag=None, name: str | N
     if body is not None:
         dispatch = wraps(body.py_func if hasattr(body, "py_func") else body)(dispatch)
     else:
-        import inspect
-
         dispatch.__name__ = dispatch.__qualname__ = name
         dispatch.__doc__ = doc
         dispatch.__signature__ = inspect.Signature(

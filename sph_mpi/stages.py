@@ -74,8 +74,9 @@ class _KernelStage(Stage):
         self.k, self.h = kernel, float(h)
 
     @property
-    def kargs(self):
-        return (self.k.code, self.k.dim, self.k.sigma, self.h)
+    def kernel(self) -> dict:
+        """The smoothing kernel's arguments of every pair kernel, by name."""
+        return {"code": self.k.code, "dim": self.k.dim, "sigma": self.k.sigma, "h": self.h}
 
 
 class DensitySummation(_KernelStage):
@@ -86,7 +87,8 @@ class DensitySummation(_KernelStage):
 
     def run(self, s):
         st = s.state
-        wcsph.density_summation(st["x"], st["m"], st["kind"], s.nl.half, *self.kargs, s.n, st["rho"])
+        wcsph.density_summation(x=st["x"], m=st["m"], kind=st["kind"], half=s.nl.half, **self.kernel, n=s.n,
+                                rho=st["rho"])
 
 
 class Continuity(_KernelStage):
@@ -112,9 +114,9 @@ class Continuity(_KernelStage):
         rhon = st["rhon"] if self.number_density else st["drho"]  # unused without the flag
         vol = s.scratch.rows(0, st.n_total) if self.delta or self.materials.several else EMPTY
         mt = self.materials
-        wcsph.continuity(st["x"], st["v"], st["m"], st["rho"], st["kind"], material_codes(s, mt), s.nl.half,
-                         *self.kargs, s.n, self.delta, mt.c0, mt.rho0, self.g, st["drho"], self.number_density,
-                         rhon, vol)
+        wcsph.continuity(x=st["x"], v=st["v"], m=st["m"], rho=st["rho"], kind=st["kind"], mat=material_codes(s, mt),
+                         half=s.nl.half, **self.kernel, n=s.n, delta=self.delta, c0_t=mt.c0, rho0_t=mt.rho0,
+                         gravity=self.g, drho=st["drho"], with_number_density=self.number_density, rhon=rhon, vol=vol)
 
 
 class CloseDensity(Stage):
@@ -180,9 +182,10 @@ class WallState(_KernelStage):
         mt = self.materials
         ref = s.scratch.rows(0, st.n_total, 2) if mt.several else EMPTY.reshape(0, 2)
         ab = st["ab"] if self.moving else EMPTY.reshape(0, len(self.g))
-        walls.wall_state(st["x"], st["v"], st["rho"], st["p"], st["kind"], material_codes(s, mt), s.nl.half,
-                         *self.kargs, s.n, self.g, ab, self.code, mt.rho0, mt.c0, self.gamma, self.pb, self.no_slip,
-                         st["vw"], ref)
+        walls.wall_state(x=st["x"], v=st["v"], rho=st["rho"], p=st["p"], kind=st["kind"], mat=material_codes(s, mt),
+                         half=s.nl.half, **self.kernel, n=s.n, gravity=self.g, ab=ab, eos=self.code, rho0_t=mt.rho0,
+                         c0_t=mt.c0, gamma=self.gamma, p_background=self.pb, no_slip=self.no_slip, vw=st["vw"],
+                         ref=ref)
 
 
 class Momentum(_KernelStage):
@@ -222,9 +225,10 @@ class Momentum(_KernelStage):
             m = s.scratch.rows(2, rows)
             wcsph.volume_mass(st["m"], st["rho"], st["kind"], self.materials.rho0[0], rows, m)
         vw = st["vw"] if self.walls else st["v"]  # no walls: the kernel never reads it
-        wcsph.momentum(st["x"], st["v"], vw, m, st["rho"], st["p"], prho2, irho, st["kind"], s.nl.half,
-                       *self.kargs, s.n, self.alpha, self.beta, self.c0, self.nu, self.wall_viscous, multi,
-                       self.g, st["a"])
+        wcsph.momentum(x=st["x"], v=st["v"], vw=vw, m=m, rho=st["rho"], p=st["p"], prho2=prho2, irho=irho,
+                       kind=st["kind"], half=s.nl.half, **self.kernel, n=s.n, alpha=self.alpha, beta=self.beta,
+                       c0=self.c0, nu=self.nu, wall_viscous=self.wall_viscous, multiphase=multi, gravity=self.g,
+                       a=st["a"])
 
 
 class NumberDensity(_KernelStage):
@@ -238,7 +242,7 @@ class NumberDensity(_KernelStage):
 
     def run(self, s):
         st = s.state
-        tvf.number_density(st["x"], st["m"], st["kind"], s.nl.half, *self.kargs, s.n, st["rho"])
+        tvf.number_density(x=st["x"], m=st["m"], kind=st["kind"], half=s.nl.half, **self.kernel, n=s.n, rho=st["rho"])
 
 
 class MomentumTVF(_KernelStage):
@@ -270,10 +274,11 @@ class MomentumTVF(_KernelStage):
         if self.subtract_average:  # the neighbour-mean pressure of each row, and its count
             pavg = s.scratch.rows(1, st.n_total, 2)
             # on every row: a pair's term for row j uses j's own average
-            tvf.neighbour_mean_pressure(st["p"], s.nl.half, st.n_total, pavg)
-        tvf.momentum_tvf(st["x"], st["v"], st["vt"], vw, st["m"], st[self.volume], v2, st["p"], pavg,
-                         st["kind"], s.nl.half, *self.kargs, s.n, self.nu, self.pb, self.wall_viscous,
-                         self.subtract_average, self.g, st["a"], st["at"])
+            tvf.neighbour_mean_pressure(p=st["p"], half=s.nl.half, n=st.n_total, out=pavg)
+        tvf.momentum_tvf(x=st["x"], v=st["v"], vt=st["vt"], vw=vw, m=st["m"], rho=st[self.volume], v2=v2, p=st["p"],
+                         pavg=pavg, kind=st["kind"], half=s.nl.half, **self.kernel, n=s.n, nu=self.nu,
+                         p_background=self.pb, wall_viscous=self.wall_viscous, subtract_average=self.subtract_average,
+                         gravity=self.g, a=st["a"], at=st["at"])
 
 
 class ParticleShifting(_KernelStage):
@@ -294,8 +299,9 @@ class ParticleShifting(_KernelStage):
     def run(self, s):
         st = s.state
         acc = s.scratch.rows(0, st.n_total, 7)  # per-row sums
-        shifting.shifting_velocity(st["x"], st["v"], st["m"], st["rho"], st["kind"], s.nl.half, *self.kargs, s.n,
-                                   self.dx, self.A, self.R, self.surface, acc, st["vs"])
+        shifting.shifting_velocity(x=st["x"], v=st["v"], m=st["m"], rho=st["rho"], kind=st["kind"], half=s.nl.half,
+                                   **self.kernel, n=s.n, dx=self.dx, A=self.A, R=self.R, surface=self.surface, acc=acc,
+                                   vs=st["vs"])
 
 
 class DensityAndSmoothingLength(_KernelStage):
@@ -384,9 +390,10 @@ class GasForces(Stage):
 
     def run(self, s):
         st = s.state
-        gas.gas_forces(st["x"], st["vp"], st["m"], st["rho"], st["p"], st["cs"], st["h"], st["omega"], st["up"],
-                       st["alpha"], st["kind"], s.nl.half, self.k.code, self.k.dim, self.k.sigma, s.n, self.alpha_u,
-                       st["a"], st["du"], st["vsig"])
+        gas.gas_forces(x=st["x"], v=st["vp"], m=st["m"], rho=st["rho"], p=st["p"], cs=st["cs"], h=st["h"],
+                       omega=st["omega"], u=st["up"], alpha=st["alpha"], kind=st["kind"], half=s.nl.half,
+                       code=self.k.code, dim=self.k.dim, sigma=self.k.sigma, n=s.n, alpha_u=self.alpha_u, a=st["a"],
+                       du=st["du"], vsig=st["vsig"])
 
 
 class StrainRate(_KernelStage):

@@ -309,3 +309,20 @@ def test_every_walk_is_bitwise_the_same_for_any_row_order_and_slab_count():
             got = _run_walk(spec, name, cp, half_list(cp, k, slabs), k)
             for a in ref:
                 assert np.array_equal(ref[a][perm], got[a]), f"{name}: {a} differs with {slabs} slabs, rows permuted"
+
+
+def test_a_kernel_called_by_name_refuses_a_missing_or_unknown_name():
+    """The stages call the pair kernels by name: a name out of place is an error, not a swap."""
+    k = get_kernel("wendland_c2", 2)
+    c = cloud()
+    a = np.zeros_like(c["x"])
+    args = dict(x=c["x"], v=c["v"], vw=c["vw"], m=c["m"], rho=c["rho"], p=c["p"], prho2=c["p"] / c["rho"] ** 2,
+                irho=1 / c["rho"], kind=c["kind"], half=half_list(c, k).half, code=k.code, dim=2, sigma=k.sigma,
+                h=H, n=len(a), alpha=0.1, beta=0.05, c0=30.0, nu=1e-3, wall_viscous=True, multiphase=False,
+                gravity=G, a=a)
+    wcsph.momentum(**args)
+    assert np.array_equal(a, _momentum(c, half_list(c, k), k)["a"])  # by name = by position
+    with pytest.raises(TypeError, match="alpha"):
+        wcsph.momentum(**{("alpah" if key == "alpha" else key): v for key, v in args.items()})
+    with pytest.raises(TypeError, match="nu"):
+        wcsph.momentum(**{key: v for key, v in args.items() if key != "nu"})
