@@ -222,7 +222,7 @@ def _gas_terms(i, j, x, v, m, rho, p, cs, h, omega, u, alpha, kind, code, dim, s
     return ci * d0, ci * d1, ci * d2, dui, sig, cj * d0, cj * d1, cj * d2, duj, sig
 
 
-_gas_walk = pair_walk("gas_forces", vector("a") + scalar("du") + scalar("vsig", "max"), None, pair=_gas_terms)
+_gas_walk = pair_walk("gas_forces", vector("a") + scalar("du") + scalar("vsig", "max"), pair=_gas_terms)
 
 
 @njit(inline="always")

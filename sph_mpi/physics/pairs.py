@@ -94,7 +94,7 @@ def _inputs(f, skip: int) -> list[str]:
     return list(inspect.signature(getattr(f, "py_func", f)).parameters)[skip:]
 
 
-def pair_walk(name: str, slots: tuple, dim: int | None, pair=None, term=None, receives=None, gives=None):
+def pair_walk(name: str, slots: tuple, pair=None, term=None, receives=None, gives=None):
     """The two-phase walk of the module docstring for one pair kernel: a numba function
     ``walk(half, <the slots' arrays>, <the pair function's inputs>)``, to be called by keyword
     (a misnamed or missing input is a typing error, not a silent swap).
@@ -109,9 +109,10 @@ def pair_walk(name: str, slots: tuple, dim: int | None, pair=None, term=None, re
     ``receives(row, <inputs>)`` says whether a row takes terms (default: every row), ``gives(row,
     <inputs>)`` whether its pairs give terms to partners (default: every row); a pair is
     evaluated only where some row takes its terms. Each slot's array holds a row's starting
-    value on entry and its sum on return. ``dim`` is fixed in the code (vector slots beyond it
-    vanish); None keeps a ``dim`` input to test at run time. The source, generated from the one
-    template here, is ``walk.source``; the walk is registered in :data:`PAIR_WALKS`.
+    value on entry and its sum on return. The walk takes ``dim`` and tests it for a vector's
+    y and z: inlined where ``dim`` is a constant (a ``by_dimension`` variant), those tests fold
+    away. The source, generated from the one template here, is ``walk.source``; the walk is
+    registered in :data:`PAIR_WALKS`.
     """
     if (pair is None) == (term is None):
         raise TypeError(f"{name}: give a pair function or a term function, not both")
@@ -120,15 +121,12 @@ def pair_walk(name: str, slots: tuple, dim: int | None, pair=None, term=None, re
     for pred in (receives, gives):
         if pred is not None:
             inputs += [a for a in _inputs(pred, 1) if a not in inputs]
-    if dim is not None:
-        inputs = [a for a in inputs if a != "dim"]
     arrays = list(dict.fromkeys(s.array for s in slots))
-    live = [(k, s) for k, s in enumerate(slots) if dim is None or s.component < dim]
+    live = list(enumerate(slots))
     width = len(slots)
 
     def call(f, fname, first):
-        rest = [str(dim) if (a == "dim" and dim is not None) else a for a in _inputs(f, len(first))]
-        return f"{fname}({', '.join(first + rest)})"
+        return f"{fname}({', '.join(first + _inputs(f, len(first)))})"
 
     def add(row, src, offset, ind):
         """The terms src[offset + k] into the row's slots."""
@@ -138,7 +136,7 @@ def pair_walk(name: str, slots: tuple, dim: int | None, pair=None, term=None, re
             value = f"{src}[{offset + k}]"
             body = [f"if {target} < {value}:", f"    {target} = {value}"] if s.combine == "max" \
                 else [f"{target} += {value}"]
-            if dim is None and s.component > 0:
+            if s.component > 0:
                 body = [f"if dim > {s.component}:"] + ["    " + b for b in body]
             out += [ind + b for b in body]
         return out
@@ -147,7 +145,7 @@ def pair_walk(name: str, slots: tuple, dim: int | None, pair=None, term=None, re
         out = []
         for k, s in live:
             target = f"{s.array}[i]" if s.column is None else f"{s.array}[i, {s.column}]"
-            if dim is None and s.component > 0:
+            if s.component > 0:
                 out.append(ind + f"s{k} = {target} if dim > {s.component} else 0.0")
             else:
                 out.append(ind + f"s{k} = {target}")
@@ -165,8 +163,7 @@ def pair_walk(name: str, slots: tuple, dim: int | None, pair=None, term=None, re
         for k, s in live:
             target = f"{s.array}[i]" if s.column is None else f"{s.array}[i, {s.column}]"
             line = f"{target} = s{k}"
-            out += ([ind + f"if dim > {s.component}:", ind + "    " + line] if dim is None and s.component > 0
-                    else [ind + line])
+            out += [ind + f"if dim > {s.component}:", ind + "    " + line] if s.component > 0 else [ind + line]
         return out
 
     both = call(pair, "pair", ["i", "j"]) if pair is not None else None
@@ -233,8 +230,8 @@ def pair_walk(name: str, slots: tuple, dim: int | None, pair=None, term=None, re
     source = "\n".join(L) + "\n"
     ns = {"prange": prange, "later_split": later_split, "max": max, "pair": pair, "term": term,
           "receives": receives, "gives": gives}
-    exec(compile(source, f"<pair walk {name}, dim {dim}>", "exec"), ns)  # noqa: S102 - our own template
+    exec(compile(source, f"<pair walk {name}>", "exec"), ns)  # noqa: S102 - our own template
     walk = njit(inline="always")(ns["walk"])
     walk.source = source
-    PAIR_WALKS[name] = {"walk": walk, "slots": slots, "inputs": inputs, "arrays": arrays, "dim": dim}
+    PAIR_WALKS[name] = {"walk": walk, "slots": slots, "inputs": inputs, "arrays": arrays}
     return walk

@@ -60,7 +60,7 @@ def _shift_terms(i, j, x, m, rho, kind, code, dim, fac_w, fac_g, inv_h, R, w_dx)
             plain_j * e2, -plain_j * r2)
 
 
-_shift_walk = pair_walk("shifting_velocity", vector("acc", 0) + vector("acc", 3) + columns("acc", 6), None,
+_shift_walk = pair_walk("shifting_velocity", vector("acc", 0) + vector("acc", 3) + columns("acc", 6),
                         pair=_shift_terms)
 
 

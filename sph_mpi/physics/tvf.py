@@ -39,7 +39,7 @@ def _shape_terms(i, j, x, code, dim, inv_h):
     return w, w
 
 
-_number_walk = pair_walk("number_density", scalar("rho"), None, pair=_shape_terms, receives=_fluid)
+_number_walk = pair_walk("number_density", scalar("rho"), pair=_shape_terms, receives=_fluid)
 
 
 @njit(cache=True, parallel=True)
@@ -62,7 +62,7 @@ def _pressure_count_terms(i, j, p):
     return p[j], 1.0, p[i], 1.0
 
 
-_mean_walk = pair_walk("neighbour_mean_pressure", columns("out", 0, 1), None, pair=_pressure_count_terms)
+_mean_walk = pair_walk("neighbour_mean_pressure", columns("out", 0, 1), pair=_pressure_count_terms)
 
 
 @njit(cache=True, parallel=True)
@@ -149,7 +149,7 @@ def _tvf_pair(i, j, x, v, vt, vw, rho, v2, p, pavg, kind, code, dim, fac_h, inv_
             -kj * (f_j * d0 + c0), -kj * (f_j * d1 + c1), -kj * (f_j * d2 + c2), -bj * d0, -bj * d1, -bj * d2)
 
 
-_tvf_walk = pair_walk("momentum_tvf", vector("a") + vector("at"), None, pair=_tvf_pair)
+_tvf_walk = pair_walk("momentum_tvf", vector("a") + vector("at"), pair=_tvf_pair)
 
 
 @njit(inline="always")

@@ -62,8 +62,8 @@ def _gives(row, kind):  # from fluid rows
 
 
 _STATE = scalar("rho") + scalar("p") + vector("vw")
-_wall_walk = pair_walk("wall_state", _STATE, None, term=_wall_terms, receives=_takes, gives=_gives)
-_wall_walk_materials = pair_walk("wall_state_materials", _STATE + columns("ref", 0, 1), None,
+_wall_walk = pair_walk("wall_state", _STATE, term=_wall_terms, receives=_takes, gives=_gives)
+_wall_walk_materials = pair_walk("wall_state_materials", _STATE + columns("ref", 0, 1),
                                  term=_wall_terms_materials, receives=_takes, gives=_gives)
 
 _WALL_STATE_DOC = """Pressure, density and viscous velocity of wall rows (Adami, Hu & Adams 2012, eq. 27-28).

@@ -33,7 +33,7 @@ def _mass_terms(i, j, x, m, code, dim, inv_h):
     return m[j] * w, m[i] * w
 
 
-_density_walk = pair_walk("density_summation", scalar("rho"), None, pair=_mass_terms, receives=_fluid)
+_density_walk = pair_walk("density_summation", scalar("rho"), pair=_mass_terms, receives=_fluid)
 
 
 @njit(cache=True, parallel=True)
@@ -136,8 +136,8 @@ def _rate_and_number_terms(i, j, x, v, m, vol, rho, kind, mat, code, dim, fac_h,
     return ci, (w if kind[i] == FLUID else 0.0), cj, (w if kind[j] == FLUID else 0.0)
 
 
-_continuity_walk = pair_walk("continuity", scalar("drho"), None, pair=_rate_terms)
-_continuity_number_walk = pair_walk("continuity_number_density", scalar("drho") + scalar("rhon"), None,
+_continuity_walk = pair_walk("continuity", scalar("drho"), pair=_rate_terms)
+_continuity_number_walk = pair_walk("continuity_number_density", scalar("drho") + scalar("rhon"),
                                     pair=_rate_and_number_terms)
 
 
@@ -282,7 +282,7 @@ conserved to round-off.
 # The walks are module globals, dimension-generic: inlined into a variant, whose dim is a
 # constant, their tests of dim fold away. (Held in the variant's closure instead, a walk would
 # change numba's cache key in every process: its dispatcher pickles with a fresh id.)
-_momentum_walk = pair_walk("momentum", vector("a"), None, pair=_momentum_pair)
+_momentum_walk = pair_walk("momentum", vector("a"), pair=_momentum_pair)
 
 
 def _momentum_variant(dim, multiphase):
