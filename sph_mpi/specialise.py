@@ -28,9 +28,17 @@ def by_dimension(body, make_variant, dim_position: int, flag=None, name: str | N
     testing for it at every pair."""
     variants = {}
 
+    names: list[str] = []  # the parameters, in order: read once (a signature per call costs 17 us)
+
     def dispatch(*args, **named):
         if named:  # by name, as the stages call: a missing, unknown or repeated name is a TypeError
-            args = inspect.signature(dispatch).bind(*args, **named).args
+            if not names:
+                names.extend(inspect.signature(dispatch).parameters)
+            rest = names[len(args):]
+            if set(named) != set(rest) or len(named) != len(rest):
+                missing, unknown = sorted(set(rest) - set(named)), sorted(set(named) - set(rest))
+                raise TypeError(f"{dispatch.__name__}: missing {missing}, unknown or repeated {unknown}")
+            args = args + tuple(named[a] for a in rest)
         dim = args[dim_position]
         if not isinstance(dim, (int, np.integer)) or dim not in (1, 2, 3):
             raise TypeError(f"{dispatch.__name__}: argument {dim_position} must be the dimension 1, 2 or 3, "
