@@ -76,3 +76,16 @@ def test_linear_sloshing_under_a_steady_acceleration_swings_about_the_tilted_sur
     tilt = (-(c * a / g)[None, :] * np.cos(np.outer(xi + L / 2, k))).sum(axis=1)
     # sixteen modes: the series' tail (terms fall as 1 / n^2) is 0.6 % of a L / g at the walls
     np.testing.assert_allclose(tilt, -a * xi / g, atol=8e-3 * a * L / g)
+
+
+def test_the_period_fit_is_not_held_to_its_frequency_grid():
+    """A damped oscillation whose frequency lies between the search grid's points (and one on a
+    point): the fitted period is exact to far below the grid step of 5e-4."""
+    from sph_mpi.reference.metrics import damped_cosine_period
+
+    t = np.linspace(0.0, 3.6, 300)
+    for w_true in (5.3 * 1.000123, 5.3):
+        a = 0.1 + 0.02 * np.exp(-0.3 * t) * np.cos(w_true * t + 0.4)
+        period, decay, amplitude = damped_cosine_period(t, a, 0.5 * 5.3, 1.5 * 5.3)
+        assert period * w_true / (2 * np.pi) == pytest.approx(1.0, abs=1e-9)
+        assert decay == pytest.approx(0.3, abs=1e-6) and amplitude == pytest.approx(0.02, rel=1e-6)

@@ -169,8 +169,8 @@ def test_couette_start_up(tmp_path):
 
 
 def test_standing_wave_period_against_the_dispersion_relation(tmp_path):
-    """The first sloshing mode against omega^2 = g k tanh(k d). Measured: 0.10 % at resolution 25,
-    under 0.05 % (the fit's frequency step) at 50. With Wendland C2 at 1.3 dx it was 5.2 % short,
+    """The first sloshing mode against omega^2 = g k tanh(k d). Measured: 0.12 % long at resolution
+    25 (0.13 % long at 16, 0.04 % short at 20). With Wendland C2 at 1.3 dx it was 5.2 % short,
     and 4.7 % at 40: that kernel's lattice error, not the scheme's (README)."""
     case, out = run_case(tmp_path, "standing_wave_2d")
     err = evaluate(case, out)
