@@ -124,7 +124,8 @@ def study(case_name, resolutions, ranks_list, vary, sets, output, timeout=3600, 
         if rc == 0 and has_reference:
             try:
                 errs = evaluate(load_case(str(out / "case.yaml")), out)
-                row.update({k: float(v) for k, v in errs.items() if k.startswith("error_") and not isinstance(v, list)})
+                row.update({k: float(v) for k, v in errs.items()  # scalars: a per-material dict stays out
+                            if k.startswith("error_") and isinstance(v, (int, float))})
                 row["primary"] = errs["primary"]
             except (ValueError, FileNotFoundError) as e:  # the run cannot be scored: said, not hidden
                 row["status"] = f"not scored: {e}"
