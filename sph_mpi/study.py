@@ -23,6 +23,11 @@ different rank counts compare), ``setup_seconds`` and ``compile_seconds`` apart,
     error_vs_cost.png       the primary error against core-seconds, log-log, one line per
                             group, the Pareto front drawn through its runs
 
+A peer's points are drawn with ours and listed in study.md where ``benchmarks/results/peers.csv``
+(written by ``benchmarks/vs_pysph.py``; ``--peers FILE`` for another) holds results of the same
+case scored by the same primary error at the same end time: each with the cost of our cheapest run
+that is at least as accurate.
+
 A case without a reference says so and reports no errors; nothing is invented.
 """
 
@@ -32,6 +37,7 @@ import csv
 import itertools
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -40,6 +46,10 @@ from .commands import Parser, subcommand
 from .errors import EXIT_CASE, CaseError, make_output_folder
 from .reference import evaluate
 from .runs import run_one
+
+PEERS = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "peers.csv"  # in a clone, not a wheel
+PEER_COLUMNS = ("case", "primary", "time_end", "code", "setting", "resolution", "particles", "steps",
+                "core_seconds", "error_primary", "source")
 
 LEVELS = (0.3, 0.1, 0.03, 0.01, 0.003, 0.001, 0.0003, 0.0001)  # error levels a recommendation is given for
 STABLE_SPREAD = 0.5  # pairwise orders within this of the fit: the order is stable, Richardson applies
@@ -91,8 +101,45 @@ def recommendations(front, metric="error_primary"):
     return out
 
 
-def study(case_name, resolutions, ranks_list, vary, sets, output, timeout=3600, log=print):
-    """``vary``: a list of (key, values); every combination is run at every resolution and rank count."""
+def peer_points(path, case_name, primary, time_end):
+    """The rows of a peers file (``PEER_COLUMNS``) for this case, scored by this primary error and,
+    where the row names one, run to this end time (a blank ``time_end``: the metric does not
+    depend on it, e.g. a front compared over a window of the experiment's clock)."""
+    if path is None or not Path(path).is_file():
+        return []
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if rows and set(PEER_COLUMNS) - set(rows[0]):
+        raise CaseError(f"{path}: a peers file has the columns {', '.join(PEER_COLUMNS)}")
+    out = []
+    for r in rows:
+        if r["case"] != case_name or r["primary"] != primary:
+            continue
+        if r["time_end"] and not math.isclose(float(r["time_end"]), float(time_end), rel_tol=1e-9):
+            continue
+        out.append({**r, "core_seconds": float(r["core_seconds"]), "error_primary": float(r["error_primary"])})
+    return out
+
+
+def peers_file(arg):
+    """``--peers``: None for 'none'; the default file may be absent (an installed package), another must exist."""
+    if arg == "none":
+        return None
+    if arg != str(PEERS) and not Path(arg).is_file():
+        raise CaseError(f"--peers: no such file: {arg}")
+    return arg
+
+
+def matched_cost(peer, rows, cost="core_seconds", metric="error_primary"):
+    """Our cheapest run at least as accurate as the peer's point, or None."""
+    ok = [r for r in rows if isinstance(r.get(metric), float) and isinstance(r.get(cost), float)
+          and r[metric] <= peer[metric]]
+    return min(ok, key=lambda r: r[cost]) if ok else None
+
+
+def study(case_name, resolutions, ranks_list, vary, sets, output, timeout=3600, log=print, peers=PEERS):
+    """``vary``: a list of (key, values); every combination is run at every resolution and rank
+    count. ``peers``: a peers file whose matching points are drawn and listed (None: none)."""
     output = make_output_folder(output)
     keys = [k for k, _ in vary]
     base = load_case(case_name, list(sets))  # validates the case and the overrides up front
@@ -142,9 +189,11 @@ def study(case_name, resolutions, ranks_list, vary, sets, output, timeout=3600, 
         for r in rows:
             w.writerow({c: r.get(c, "") for c in cols})
     primary = next((r["primary"] for r in rows if "primary" in r), None)
-    _write_markdown(output / "study.md", case_name, rows, cols, keys, settings, ranks_list, has_reference, primary)
+    others = peer_points(peers, base["name"], primary, base["time"]["end"]) if primary else []
+    _write_markdown(output / "study.md", case_name, rows, cols, keys, settings, ranks_list, has_reference, primary,
+                    others)
     if "error_primary" in metrics:
-        _plot(output / "error_vs_cost.png", case_name, rows, keys, settings, ranks_list, primary)
+        _plot(output / "error_vs_cost.png", case_name, rows, keys, settings, ranks_list, primary, others)
     return rows
 
 
@@ -167,7 +216,7 @@ def _setting_text(r, keys):
     return ", ".join([f"resolution {r['resolution']}", f"{r['ranks']} rank(s)"] + [f"{k}={r.get(k)}" for k in keys])
 
 
-def _write_markdown(path, case_name, rows, cols, keys, settings, ranks_list, has_reference, primary):
+def _write_markdown(path, case_name, rows, cols, keys, settings, ranks_list, has_reference, primary, others):
     lines = [f"# Study: {case_name}", ""]
     if not has_reference:
         lines += [f"{case_name} has no reference solution or experiment: run times only.", ""]
@@ -197,10 +246,24 @@ def _write_markdown(path, case_name, rows, cols, keys, settings, ranks_list, has
             lines += ["", "Recommended, per error level (the cheapest run of the front that reaches it):", ""]
             lines += [f"- error <= {level:g}: {_setting_text(r, keys)} ({r['core_seconds']:.3g} core-s)"
                       for level, r in rec]
+        if others:
+            lines += ["", "## Peers: the same case, the same primary error", "",
+                      "Core-seconds of the peer's stepping loop on one core, measured where its source says (compare "
+                      "costs only when this study ran on that machine); beside it our cheapest run of this study "
+                      "at least as accurate.", "",
+                      "| code | setting | resolution | core-seconds | error | ours at least as accurate | cost ratio | "
+                      "source |", "|---|---|---|---|---|---|---|---|"]
+            for o in others:
+                m = matched_cost(o, rows)
+                ours = "none of these runs" if m is None else f"{_setting_text(m, keys)}: {m['error_primary']:.4g} " \
+                    f"in {m['core_seconds']:.4g} core-s"
+                ratio = "" if m is None or m["core_seconds"] <= 0 else f"{o['core_seconds'] / m['core_seconds']:.3g}"
+                lines.append(f"| {o['code']} | {o['setting']} | {o['resolution']} | {o['core_seconds']:.4g} | "
+                             f"{o['error_primary']:.4g} | {ours} | {ratio} | {o['source']} |")
     path.write_text("\n".join(lines) + "\n")
 
 
-def _plot(path, case_name, rows, keys, settings, ranks_list, primary):
+def _plot(path, case_name, rows, keys, settings, ranks_list, primary, others):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -215,6 +278,12 @@ def _plot(path, case_name, rows, keys, settings, ranks_list, primary):
         ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o-", label=name)
         for t, e, res in pts:
             ax.annotate(str(res), (t, e), textcoords="offset points", xytext=(4, 4), fontsize=8)
+    for code in sorted({o["code"] for o in others}):
+        pts = sorted((o["core_seconds"], o["error_primary"], o["resolution"]) for o in others
+                     if o["code"] == code and o["error_primary"] > 0)
+        ax.loglog([p[0] for p in pts], [p[1] for p in pts], "s:", color="0.4", mfc="none", label=f"{code} (peer)")
+        for t, e, res in pts:
+            ax.annotate(str(res), (t, e), textcoords="offset points", xytext=(4, -10), fontsize=8, color="0.4")
     front = [r for r in pareto_front(rows) if r["error_primary"] > 0]
     if front:
         ax.step([r["core_seconds"] for r in front], [r["error_primary"] for r in front], "k--", where="post",
@@ -241,7 +310,11 @@ def study_main(argv) -> int:
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     p.add_argument("--output", "-o", required=True)
     p.add_argument("--timeout", type=float, default=3600, help="seconds allowed to each run")
+    p.add_argument("--peers", default=str(PEERS), metavar="FILE",
+                   help="a peer's results to draw with ours (default benchmarks/results/peers.csv where present; "
+                        "'none': no peers)")
     a = p.parse_args(argv)
+    peers = peers_file(a.peers)
     try:
         res = [int(r) for r in a.resolution.split(",")]
         ranks = [int(r) for r in a.ranks.split(",")]
@@ -256,7 +329,7 @@ def study_main(argv) -> int:
         if k in (key for key, _ in vary) or k == "resolution":
             raise CaseError(f"--vary {v}: {k} is varied already" + (" (--resolution)" if k == "resolution" else ""))
         vary.append((k, _split_values(vals)))
-    rows = study(a.case, res, ranks, vary, a.set, a.output, a.timeout)
+    rows = study(a.case, res, ranks, vary, a.set, a.output, a.timeout, peers=peers)
     print(f"wrote {a.output}/study.csv, study.md" + (", error_vs_cost.png" if any(
         "error_primary" in r for r in rows) else ""))
     return 0 if all(r["status"] == "completed" for r in rows) else EXIT_CASE

@@ -8,7 +8,20 @@ import pytest
 
 from conftest import ROOT
 
-from sph_mpi.study import fitted_order, pareto_front, recommendations
+from sph_mpi.study import PEER_COLUMNS, fitted_order, matched_cost, pareto_front, peer_points, recommendations
+
+
+def _peers(path, rows):
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=PEER_COLUMNS)
+        w.writeheader()
+        for r in rows:
+            w.writerow({c: r.get(c, "") for c in PEER_COLUMNS})
+    return path
+
+
+PEER = {"case": "taylor_green_2d", "primary": "error_l1", "code": "Peer", "setting": "s", "particles": 1,
+        "steps": 1, "source": "test"}
 
 
 def _study(tmp_path, *args, timeout=900):
@@ -20,8 +33,11 @@ def _study(tmp_path, *args, timeout=900):
 
 @pytest.mark.mpi
 def test_taylor_green_error_falls_with_resolution_at_a_fitted_order(tmp_path):
+    peers = _peers(tmp_path / "peers.csv", [  # a peer's point at t = 0.5 is drawn; one at t = 2 is not
+        {**PEER, "time_end": 0.5, "resolution": 25, "core_seconds": 40.0, "error_primary": 0.05},
+        {**PEER, "time_end": 2.0, "resolution": 26, "core_seconds": 40.0, "error_primary": 0.05}])
     r, out = _study(tmp_path, "taylor_green_2d", "--resolution", "16,24,32", "--set", "time.end=0.5",
-                    "--set", "output.every=0.25")
+                    "--set", "output.every=0.25", "--peers", str(peers))
     assert r.returncode == 0, r.stderr
     rows = list(csv.DictReader(open(out / "study.csv")))
     assert [int(x["resolution"]) for x in rows] == [16, 24, 32]
@@ -35,6 +51,33 @@ def test_taylor_green_error_falls_with_resolution_at_a_fitted_order(tmp_path):
     md = (out / "study.md").read_text()
     assert "primary error is `error_l1`" in md and "- all: p = " in md and "## Pareto front" in md
     assert (out / "error_vs_cost.png").stat().st_size > 10000
+    peer_lines = [line for line in md.splitlines() if line.startswith("| Peer |")]
+    assert len(peer_lines) == 1 and "| 25 |" in peer_lines[0], md  # the t = 2 point is left out
+    cheapest = min((x for x in rows if float(x["error_primary"]) <= 0.05), key=lambda x: float(x["core_seconds"]))
+    assert f"resolution {cheapest['resolution']}," in peer_lines[0]
+    assert f"| {40.0 / float(cheapest['core_seconds']):.3g} |" in peer_lines[0]
+
+
+def test_peers_are_those_of_the_case_its_primary_error_and_its_end_time(tmp_path):
+    path = _peers(tmp_path / "p.csv", [
+        {**PEER, "time_end": 0.5, "resolution": 25, "core_seconds": 4.0, "error_primary": 0.02},
+        {**PEER, "time_end": 2.0, "resolution": 25, "core_seconds": 9.0, "error_primary": 0.03},
+        {**PEER, "primary": "error_decay", "time_end": 0.5, "resolution": 25, "core_seconds": 4.0,
+         "error_primary": 0.01},
+        {**PEER, "case": "dam_break_2d", "primary": "error_front_shifted_max", "time_end": "", "resolution": 34,
+         "core_seconds": 30.0, "error_primary": 0.06}])
+    assert [p["core_seconds"] for p in peer_points(path, "taylor_green_2d", "error_l1", 0.5)] == [4.0]
+    assert [p["core_seconds"] for p in peer_points(path, "taylor_green_2d", "error_l1", 2.0)] == [9.0]
+    assert len(peer_points(path, "dam_break_2d", "error_front_shifted_max", 0.7225)) == 1  # any end time
+    assert peer_points(tmp_path / "absent.csv", "taylor_green_2d", "error_l1", 0.5) == []
+    ours = [{"core_seconds": 1.0, "error_primary": 0.05}, {"core_seconds": 3.0, "error_primary": 0.015},
+            {"core_seconds": 8.0, "error_primary": 0.004}]
+    assert matched_cost({"error_primary": 0.02}, ours)["core_seconds"] == 3.0
+    assert matched_cost({"error_primary": 0.001}, ours) is None
+    bad = tmp_path / "bad.csv"
+    bad.write_text("case,code\ntaylor_green_2d,x\n")
+    with pytest.raises(Exception, match="columns"):
+        peer_points(bad, "taylor_green_2d", "error_l1", 0.5)
 
 
 @pytest.mark.mpi
