@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerate every measured result in benchmarks/results/ (about 15 minutes on 2 cores).
+# Regenerate every measured result in benchmarks/results/ (about 15 minutes on 2 cores, and the report its 10).
 # Each file starts with the command that produced it. Runs one benchmark at a time, so that
 # they do not disturb each other's timings. PySPH must be installed first:
 #   .venv/bin/python benchmarks/vs_pysph.py --install
@@ -41,4 +41,12 @@ mkdir -p "$R/study_taylor_green_pareto"; cp /tmp/sph_study_tg_pareto/study.* /tm
 mkdir -p "$R/study_dam_break"; cp /tmp/sph_study_db/study.* /tmp/sph_study_db/error_vs_cost.png "$R/study_dam_break/"
 .venv/bin/sph-mpi study sod_1d --resolution 320,640,1280,2560 --output /tmp/sph_study_sod > /dev/null
 mkdir -p "$R/study_sod"; cp /tmp/sph_study_sod/study.* /tmp/sph_study_sod/error_vs_cost.png "$R/study_sod/"
+# every validation case on one page (sph-mpi report, about 10 minutes): the page, each case's study and picture
+record "$R/report_run.md" .venv/bin/sph-mpi report --output /tmp/sph_report
+rm -rf "$R/report"; mkdir -p "$R/report"
+cp /tmp/sph_report/report.md /tmp/sph_report/report.html "$R/report/"
+for d in /tmp/sph_report/*/; do
+  n=$(basename "$d"); mkdir -p "$R/report/$n"; cp "$d"study.md "$d"study.csv "$R/report/$n/"
+  if [ -f "$d"error_vs_cost.png ]; then cp "$d"error_vs_cost.png "$R/report/$n/"; fi
+done
 echo done

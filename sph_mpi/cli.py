@@ -5,6 +5,7 @@
     sph-mpi plot OUTPUT_DIR [--field F] [--step N] [--out FILE.png]
     sph-mpi study CASE --resolution R1,R2,... [--ranks 1,2] [--vary KEY=V1,V2] --output DIR
     sph-mpi stability --output DIR [--only NAME,...]
+    sph-mpi report --output DIR [--size laptop|full] [--only CASE,...] [--jobs N]
 
 CASE is a YAML file or the name of a bundled case (``sph-mpi --list`` shows them). Exit status:
 0 done, 1 internal or I/O error, 2 bad case or command line (one line on stderr naming the
@@ -17,7 +18,7 @@ import argparse
 import os
 import sys
 
-from . import plot, stability, study  # noqa: F401 - each registers its subcommand
+from . import plot, stability, study, validation_report  # noqa: F401 - each registers its subcommand
 from .commands import SUBCOMMANDS, Parser
 from .errors import EXIT_CASE, EXIT_UNSTABLE, CaseError, UnstableError, install_mpi_excepthook
 from .runs import describe
