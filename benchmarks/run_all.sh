@@ -16,7 +16,7 @@ record() {  # record FILE COMMAND...: the command, then its output
 }
 date -u > "$R/when.txt"; grep -m1 "model name" /proc/cpuinfo >> "$R/when.txt"; nproc >> "$R/when.txt"
 record "$R/throughput_2d.md" $py benchmarks/throughput.py --resolutions 50,100,142,200 --steps 60 --repeats 3
-record "$R/throughput_3d.md" $py benchmarks/throughput.py --case dam_break_3d --resolutions 10,16,24 --steps 30 --repeats 2
+record "$R/throughput_3d.md" $py benchmarks/throughput.py --case dam_break_3d --resolutions 10,16,24,47 --steps 30 --repeats 2
 record "$R/memory.md" $py benchmarks/memory.py --resolutions 100,250
 record "$R/memory_no_backup.md" $py benchmarks/memory.py --resolutions 100,250 --set watchdog.backup_every=null
 record "$R/memory_3d.md" $py benchmarks/memory.py --case dam_break_3d --resolutions 16,28

@@ -23,6 +23,7 @@ from mpi4py import MPI
 
 from sph_mpi.case import load_case
 from sph_mpi.driver import Simulation
+from sph_mpi.physics.pairs import PAIR_WALKS
 
 
 def measure(case_name, resolution, steps, repeats, sets, warmup=300, threads=1, comm=MPI.COMM_WORLD):
@@ -56,6 +57,9 @@ def measure(case_name, resolution, steps, repeats, sets, warmup=300, threads=1, 
         "particle_steps_per_second_per_core": n_total * steps / elapsed / (comm.size * threads),
         "fluid_particle_steps_per_second": sim.counts["fluid"] * steps / elapsed,
         "neighbour_pairs_per_second": pairs * steps / elapsed,
+        # each pair kernel's rate through the list (pairs / its stage's seconds; a kernel that takes
+        # terms on some rows only, as wall_state on walls, evaluates fewer pairs than it is credited)
+        "stage_pairs_per_second": {k: pairs / v for k, v in per_stage.items() if k in PAIR_WALKS and v > 0},
         "pairs_per_particle": pairs / n_total,
         "stage_seconds_per_step": per_stage,
         "setup_seconds": setup,
@@ -72,6 +76,8 @@ def report(r) -> str:
              f"  {r['particle_steps_per_second']:.3e} particle-steps/s  ({r['particle_steps_per_second_per_core']:.3e} "
              f"per core; fluid {r['fluid_particle_steps_per_second']:.3e}); "
              f"{r['neighbour_pairs_per_second']:.3e} neighbour pairs/s, {r['pairs_per_particle']:.1f} per particle",
+             "  pairs/s through each pair kernel: " + ", ".join(
+                 f"{k} {v:.3e}" for k, v in sorted(r["stage_pairs_per_second"].items())),
              f"  {1e3 * r['seconds_per_step']:.2f} ms per step; memory: state {r['state_bytes_per_particle']:.0f} "
              f"B/particle, peak RSS {r['peak_rss_bytes_per_particle']:.0f} B/particle; ghosts "
              f"{100 * r['ghost_fraction']:.1f}%"]
@@ -118,16 +124,27 @@ STAGES = [("neighbour search", ("neighbours",)), ("density", ("continuity", "clo
 
 
 def sweep_table(rows) -> str:
-    head = ("| case | resolution | particles | ranks | particle-steps/s per core | pairs/s per core | ms/step | "
-            + " | ".join(f"{n} ms" for n, _ in STAGES) + " |")
-    lines = [head, "|" + "---|" * (7 + len(STAGES))]
+    """One row per run: all particles and the fluid apart (walls are stepped but not solved for),
+    the time per stage group, and then each pair kernel's pairs per second per core."""
+    kernels = sorted({k for r in rows for k in r["stage_pairs_per_second"]})
+    head = ("| case | resolution | particles | fluid | ranks | particle-steps/s per core | fluid particle-steps/s "
+            "per core | pairs/s per core | ms/step | " + " | ".join(f"{n} ms" for n, _ in STAGES) + " |")
+    lines = [head, "|" + "---|" * (9 + len(STAGES))]
     for r in rows:
         st = r["stage_seconds_per_step"]
         cores = r["ranks"] * r["threads"]
         cells = [f"{1e3 * sum(st.get(k, 0.0) for k in keys):.3f}" for _, keys in STAGES]
-        lines.append(f"| {r['case']} | {r['resolution']} | {r['particles']} | {r['ranks']} | "
-                     f"{r['particle_steps_per_second_per_core']:.3e} | {r['neighbour_pairs_per_second'] / cores:.3e} | "
+        lines.append(f"| {r['case']} | {r['resolution']} | {r['particles']} | {r['fluid_particles']} | {r['ranks']} | "
+                     f"{r['particle_steps_per_second_per_core']:.3e} | "
+                     f"{r['fluid_particle_steps_per_second'] / cores:.3e} | {r['neighbour_pairs_per_second'] / cores:.3e} | "
                      f"{1e3 * r['seconds_per_step']:.2f} | " + " | ".join(cells) + " |")
+    lines += ["", "Pairs per second per core through each pair kernel (the list's pairs over the kernel's stage time):",
+              "", "| resolution | " + " | ".join(kernels) + " |", "|---|" + "---|" * len(kernels)]
+    for r in rows:
+        cores = r["ranks"] * r["threads"]
+        lines.append(f"| {r['resolution']} | " + " | ".join(
+            f"{r['stage_pairs_per_second'][k] / cores:.3e}" if k in r["stage_pairs_per_second"] else ""
+            for k in kernels) + " |")
     return "\n".join(lines)
 
 
