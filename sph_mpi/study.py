@@ -117,7 +117,11 @@ def peer_points(path, case_name, primary, time_end):
             continue
         if r["time_end"] and not math.isclose(float(r["time_end"]), float(time_end), rel_tol=1e-9):
             continue
-        out.append({**r, "core_seconds": float(r["core_seconds"]), "error_primary": float(r["error_primary"])})
+        try:
+            out.append({**r, "core_seconds": float(r["core_seconds"]), "error_primary": float(r["error_primary"])})
+        except ValueError:
+            raise CaseError(f"{path}: a row of {case_name} has a core_seconds or error_primary that is not a number: "
+                            f"{r['core_seconds']!r}, {r['error_primary']!r}") from None
     return out
 
 

@@ -8,6 +8,7 @@ import pytest
 
 from conftest import ROOT
 
+from sph_mpi.errors import CaseError
 from sph_mpi.study import PEER_COLUMNS, fitted_order, matched_cost, pareto_front, peer_points, recommendations
 
 
@@ -76,7 +77,10 @@ def test_peers_are_those_of_the_case_its_primary_error_and_its_end_time(tmp_path
     assert matched_cost({"error_primary": 0.001}, ours) is None
     bad = tmp_path / "bad.csv"
     bad.write_text("case,code\ntaylor_green_2d,x\n")
-    with pytest.raises(Exception, match="columns"):
+    with pytest.raises(CaseError, match="columns"):
+        peer_points(bad, "taylor_green_2d", "error_l1", 0.5)
+    _peers(bad, [{**PEER, "time_end": 0.5, "resolution": 25, "core_seconds": "fast", "error_primary": 0.02}])
+    with pytest.raises(CaseError, match="not a number"):
         peer_points(bad, "taylor_green_2d", "error_l1", 0.5)
 
 
