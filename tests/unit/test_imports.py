@@ -85,9 +85,10 @@ def test_subcommands_register_themselves_with_the_cli():
     from sph_mpi import cli  # noqa: F401 - importing it loads the subcommands
     from sph_mpi.commands import SUBCOMMANDS
 
-    assert set(SUBCOMMANDS) == {"plot", "study", "stability"}
+    assert set(SUBCOMMANDS) == {"plot", "study", "stability", "report"}
     graph = import_graph()
-    assert not any("sph_mpi.cli" in graph[m] for m in ("sph_mpi.plot", "sph_mpi.study", "sph_mpi.stability"))
+    assert not any("sph_mpi.cli" in graph[m] for m in ("sph_mpi.plot", "sph_mpi.study", "sph_mpi.stability",
+                                                        "sph_mpi.validation_report"))
 
 
 def test_the_driver_stays_a_facade_and_no_module_grows_past_500_lines():
