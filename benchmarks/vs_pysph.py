@@ -232,11 +232,10 @@ def sod(work, window=(-0.45, 0.45)):
 def peer_rows(res):
     """peers.csv's rows (sph_mpi.study.PEER_COLUMNS): PySPH's points under the bundled cases' primary errors."""
     import datetime
-    import platform
 
-    cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
-               platform.processor()) if os.path.exists("/proc/cpuinfo") else platform.processor()
-    src = f"benchmarks/vs_pysph.py, {datetime.date.today()}, {cpu}"
+    from sph_mpi.validation_report import machine_description
+
+    src = f"benchmarks/vs_pysph.py, {datetime.date.today()}, {machine_description()}"
     rows = []
     for r in res.get("taylor_green", []):
         if r["code"].startswith("PySPH"):

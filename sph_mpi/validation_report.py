@@ -75,7 +75,8 @@ def referenced_cases():
     return out
 
 
-def _machine():
+def machine_description():
+    """The CPU model and core count, as the pages of results name the machine."""
     cpu = platform.processor() or platform.machine()
     if os.path.exists("/proc/cpuinfo"):
         with open("/proc/cpuinfo") as f:
@@ -149,7 +150,7 @@ def report(output, size="laptop", only=None, jobs=1, peers=PEERS, log=print, tim
 
     with ThreadPoolExecutor(max_workers=jobs) as pool:  # each study's runs are processes: threads only wait
         summaries = list(pool.map(one, names))
-    meta = {"size": size, "jobs": jobs, "seconds": time.perf_counter() - start, "machine": _machine(),
+    meta = {"size": size, "jobs": jobs, "seconds": time.perf_counter() - start, "machine": machine_description(),
             "commit": _commit(), "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
             "without_reference": sorted(set(_all_bundled()) - set(cases))}
     (output / "report.md").write_text(markdown_page(summaries, meta))
