@@ -19,7 +19,7 @@ import numpy as np
 from .fields import WALL
 from .lattice import LATTICE_CHUNK, Builder, _centres_within, _counts, _lattice, _product
 from .materials import material_table
-from .gravity_builders import EvrardSphere, PolytropeSphere
+from .gravity_builders import EvrardSphere, PolytropeSphere, SingularIsothermalSphere, Sink
 from .solid_builders import CantileverPlate, SolidBall, SolidBlock, SolidCylinder
 
 
@@ -216,8 +216,11 @@ def make_builders(case: dict) -> list[Builder]:
             out.append(Sedov(spec, dx, physics, case["domain"]))
         elif t == "noh":
             out.append(Noh(spec, dx, physics, case["domain"]))
-        elif t in ("evrard_sphere", "polytrope_sphere"):
-            out.append((EvrardSphere if t == "evrard_sphere" else PolytropeSphere)(spec, dx, physics))
+        elif t in ("evrard_sphere", "polytrope_sphere", "singular_isothermal_sphere"):
+            out.append({"evrard_sphere": EvrardSphere, "polytrope_sphere": PolytropeSphere,
+                        "singular_isothermal_sphere": SingularIsothermalSphere}[t](spec, dx, physics))
+        elif t == "sink":
+            out.append(Sink(spec, physics))
         elif t == "solid_block":
             out.append(SolidBlock(spec, dx, physics["solid"]))
         elif t == "cantilever_plate":

@@ -33,10 +33,10 @@ from typing import Any
 import yaml
 
 from .case_schema import CASE, PHYSICS, REQUIRED, Builders, Named, Section, Spec
+from .case_gas import GAS_BUILDERS, check_gas
 from .case_solid import SOLID_BUILDERS, check_solid
 from .errors import CaseError, fail as _fail
 
-GAS_BUILDERS = ("shock_tube", "sedov", "noh", "evrard_sphere", "polytrope_sphere")
 
 
 def _unknown(path: str, key: str, valid):
@@ -164,20 +164,7 @@ def _cross_checks(c: dict) -> None:
     if ph["scheme"] == "gas":
         if "gas" not in ph:
             ph["gas"] = _validate(PHYSICS.keys["gas"], {}, "physics.gas", dim)
-        for k in ("delta_sph", "transport_velocity", "shifting"):
-            if k in ph:
-                _fail(f"physics.{k}", "is a weakly compressible remedy; physics.scheme is gas")
-        for i, b in enumerate(c["particles"]):
-            if b["type"] not in GAS_BUILDERS:
-                _fail(f"particles[{i}].type", f"{b['type']} builds a liquid; physics.scheme gas takes "
-                      + ", ".join(GAS_BUILDERS))
-        if "self_gravity" in ph and dim != 3:
-            _fail("physics.self_gravity", f"is three-dimensional (the tree is an octree); dim is {dim}")
-        if "polytrope_sphere" in {b["type"] for b in c["particles"]}:
-            if "self_gravity" not in ph:
-                _fail("particles", "a polytrope_sphere holds itself together by physics.self_gravity")
-            if abs(ph["gas"]["gamma"] - 2.0) > 1e-12:
-                _fail("physics.gas.gamma", f"a polytrope of index 1 is a gas of gamma 2, not {ph['gas']['gamma']}")
+        check_gas(c)
     elif ph["scheme"] == "solid":
         check_solid(c)
     else:
@@ -190,8 +177,9 @@ def _cross_checks(c: dict) -> None:
                 _fail(f"particles[{i}].type", f"{b['type']} builds a solid: set physics.scheme: solid")
         if "gas" in ph:
             _fail("physics.gas", "applies to physics.scheme: gas")
-    if "self_gravity" in ph and ph["scheme"] != "gas":
-        _fail("physics.self_gravity", "applies to physics.scheme: gas")
+    for k in ("self_gravity", "sinks"):
+        if k in ph and ph["scheme"] != "gas":
+            _fail(f"physics.{k}", "applies to physics.scheme: gas")
     if "solid" in ph and ph["scheme"] != "solid":
         _fail("physics.solid", "applies to physics.scheme: solid")
     materials = c.get("materials", {})
@@ -252,7 +240,7 @@ def _cross_checks(c: dict) -> None:
     if out["fields"] is not None:
         out["fields"] = list(dict.fromkeys(out["fields"]))
     need = {"point": ["at"], "gauge": ["x"], "front": [], "force": ["from", "to"], "sensor": ["from", "to"],
-            "tracer": ["at"], "budget": []}
+            "tracer": ["at"], "budget": [], "sinks": []}
     for name, pr in c.get("probes", {}).items():
         for key in need[pr["type"]]:
             if pr[key] is None:

@@ -6,57 +6,9 @@ cannot say (constraints between keys).
 
 from __future__ import annotations
 
-REQUIRED = object()
-
-
-class Spec:
-    """One value: its kind, default, allowed values and a check."""
-
-    def __init__(self, kind: str, default=REQUIRED, doc: str = "", choices=None, check=None,
-                 length: str | int | None = None, nullable: bool = False):
-        self.kind, self.default, self.doc = kind, default, doc
-        self.choices, self.check, self.length, self.nullable = choices, check, length, nullable
-
-
-class Section:
-    """A mapping of keys to Specs or Sections. ``optional``: absent means the feature is off."""
-
-    def __init__(self, keys: dict, doc: str = "", optional: bool = False):
-        self.keys, self.doc, self.optional = keys, doc, optional
-
-
-class Named:
-    """A mapping of names the case chooses to Sections of one shape (``materials:``)."""
-
-    def __init__(self, section: Section, doc: str = ""):
-        self.section, self.doc = section, doc
-
-
-class Builders:
-    """A list of initial-condition builders, each a Section chosen by its ``type`` key."""
-
-    def __init__(self, types: dict[str, Section]):
-        self.types = types
-
-
-def positive(v):
-    return None if v > 0 else "must be > 0"
-
-
-def non_negative(v):
-    return None if v >= 0 else "must be >= 0"
-
-
-def fraction(v):
-    return None if 0 < v <= 1 else "must be in (0, 1]"
-
-
-def at_least(lo):
-    return lambda v: None if v >= lo else f"must be >= {lo}"
-
-
-def _positive_vector(v):
-    return None if all(c > 0 for c in v) else "every component must be > 0"
+from .case_schema_gas import GAS_BUILDERS_SCHEMA, GAS_PHYSICS
+from .schema_types import (REQUIRED, Builders, Named, Section, Spec, _positive_vector, at_least, fraction,  # noqa: F401
+                           non_negative, positive)
 
 
 MOTION = Section({
@@ -108,46 +60,7 @@ BUILDERS = {
         "moving_sides": Spec("strs", None, "the sides that move with that velocity (default: all)", nullable=True),
         "motion": MOTION,
     }, "dummy wall particles outside the faces of a box"),
-    "shock_tube": Section({
-        "type": Spec("str"),
-        "lo": Spec("vector", doc="lower corner of the tube (m)", length="dim"),
-        "hi": Spec("vector", doc="upper corner of the tube (m)", length="dim"),
-        "x0": Spec("float", doc="position of the initial discontinuity along x (m)"),
-        "left": Section({"rho": Spec("float", check=positive), "p": Spec("float", check=positive),
-                         "v": Spec("float", 0.0)}),
-        "right": Section({"rho": Spec("float", check=positive), "p": Spec("float", check=positive),
-                          "v": Spec("float", 0.0)}),
-    }, "two uniform gas states with equal-mass particles (the left state sets the spacing dx)"),
-    "sedov": Section({
-        "type": Spec("str"),
-        "rho0": Spec("float", 1.0, "ambient density", check=positive),
-        "energy": Spec("float", 1.0, "blast energy E (J, per unit length^(3-d))", check=positive),
-        "p_ambient": Spec("float", 1e-6, "ambient pressure", check=positive),
-        "radius": Spec("float", 2.0, "injection radius in particle spacings", check=positive),
-        "centre": Spec("vector", None, "blast centre (default: the domain's centre)", length="dim", nullable=True),
-    }, "a point explosion in uniform gas filling the domain (Sedov-Taylor)"),
-    "evrard_sphere": Section({
-        "type": Spec("str"),
-        "mass": Spec("float", 1.0, "M, the sphere's mass", check=positive),
-        "radius": Spec("float", 1.0, "R, its radius; the case's length is its diameter 2 R", check=positive),
-        "u": Spec("float", 0.05, "the specific internal energy everywhere (Evrard: 0.05 G M / R)", check=positive),
-        "centre": Spec("vector", doc="its centre", length="dim"),
-    }, "a cold gas sphere at rest with rho = M / (2 pi R^2 r) (Evrard 1988), for physics.self_gravity"),
-    "polytrope_sphere": Section({
-        "type": Spec("str"),
-        "mass": Spec("float", 1.0, "M, the star's mass", check=positive),
-        "radius": Spec("float", 1.0, "R, its radius (K = 2 G R^2 / pi); the case's length is its diameter 2 R",
-                       check=positive),
-        "centre": Spec("vector", doc="its centre", length="dim"),
-    }, "a polytrope of index 1 in equilibrium, rho = rho_c sin(xi) / xi (gamma 2, physics.self_gravity)"),
-    "noh": Section({
-        "type": Spec("str"),
-        "rho0": Spec("float", 1.0, "density of the inflowing gas", check=positive),
-        "speed": Spec("float", 1.0, "inflow speed towards the centre (m/s)", check=positive),
-        "p_ambient": Spec("float", 1e-6, "pressure of the cold inflow", check=positive),
-        "centre": Spec("vector", None, "implosion centre (default: the domain's centre)", length="dim",
-                       nullable=True),
-    }, "uniform cold gas streaming radially inwards everywhere (Noh 1987)"),
+    **GAS_BUILDERS_SCHEMA,
     "solid_block": Section({
         "type": Spec("str"),
         "lo": Spec("vector", doc="lower corner of the block (m)", length="dim"),
@@ -267,31 +180,7 @@ PHYSICS = Section({
         "hydrostatic_correction": Spec("bool", True, "Fourtakas et al. (2019) correction under gravity"),
     }, "delta-SPH density diffusion (Molteni & Colagrossi 2009); needs density: continuity",
         optional=True),
-    "gas": Section({
-        "gamma": Spec("float", 5.0 / 3.0, "adiabatic index of the ideal gas", check=positive),
-        "eta": Spec("float", 1.2, "h = eta (m / rho)^(1/d)", check=positive),
-        "alpha": Spec("float", 1.0, "artificial viscosity coefficient", check=non_negative),
-        "switch": Spec("str", "balsara", "viscosity switch: balsara (1995) or none", choices=["balsara", "none"]),
-        "conductivity": Spec("float", 1.0, "artificial conductivity alpha_u (Price 2008)", check=non_negative),
-        "h_max_factor": Spec("float", 10.0, "no h grows beyond this many times the largest initial h",
-                             check=at_least(1.0)),
-    }, "compressible SPH for an ideal gas (physics.scheme: gas)", optional=True),
-    "self_gravity": Section({
-        "G": Spec("float", 1.0, "the gravitational constant in the case's units", check=positive),
-        "criterion": Spec("str", "geometric", "when a tree node acts whole: geometric (Barnes & Hut: its side l < "
-                          "theta r) or relative (GADGET-2: G M l^2 / r^4 <= alpha |a_old|)",
-                          choices=["geometric", "relative"]),
-        "theta": Spec("float", 0.6, "the geometric opening angle (also the relative criterion's first field)",
-                      check=positive),
-        "alpha": Spec("float", 0.005, "the relative criterion's tolerance", check=positive),
-        "quadrupole": Spec("bool", True, "nodes act with their quadrupoles (false: monopoles)"),
-        "leaf_size": Spec("int", 8, "most particles in a tree leaf", check=at_least(1)),
-        "group_size": Spec("int", 64, "most particles that walk the tree together", check=at_least(1)),
-        "relax_until": Spec("float", 0.0, "damp the gas's velocities (a -= v / relax_timescale) until this time, "
-                            "so that a star settles into SPH's equilibrium first (0: never)", check=non_negative),
-        "relax_timescale": Spec("float", 0.1, "the damping's time scale", check=positive),
-    }, "self-gravity by a Barnes-Hut tree softened by the kernel (sph_mpi.physics.gravity_tree); gas, 3D",
-       optional=True),
+    **GAS_PHYSICS,
     "solid": Section({
         "rho0": Spec("float", doc="reference density (kg/m^d)", check=positive),
         "youngs_modulus": Spec("float", None, "E (Pa); with poisson_ratio, the moduli of a linear EOS",
@@ -410,8 +299,9 @@ PROBE = Section({
                  "pressure force and moment on a wall segment (2D, per metre); sensor: the pressure averaged over "
                  "a transducer's face, a wall segment (2D); tracer: the liquid or solid particle nearest 'at' at "
                  "the first sample, followed; budget: kinetic, potential, internal, gravitational and total energy, "
-                 "momentum and angular momentum of the fluid and solid particles",
-                 choices=["point", "gauge", "front", "force", "sensor", "tracer", "budget"]),
+                 "momentum and angular momentum of the fluid and solid particles and the sinks; sinks: their "
+                 "number and total mass", choices=["point", "gauge", "front", "force", "sensor", "tracer", "budget",
+                                                   "sinks"]),
     "field": Spec("str", "pressure", "point: a snapshot field, a vector's component as velocity.x"),
     "at": Spec("vector", None, "point: where (m); tracer: where its particle is chosen", length="dim", nullable=True),
     "x": Spec("float", None, "gauge: the abscissa of its vertical line (m)", nullable=True),
@@ -448,7 +338,7 @@ REFERENCE = Section({
                  choices=["hydrostatic", "hydrostatic_layers", "taylor_green", "martin_moyce", "lobovsky", "sloshing", "poiseuille", "couette", "standing_wave",
                           "riemann", "sedov", "noh", "cavity", "wavemaker", "rheology_channel", "womersley",
                           "oscillating_plate", "rubber_rings", "plate_impact", "rod_impact",
-                          "taylor_bar", "turek_hron_csm", "evrard", "polytrope"]),
+                          "taylor_bar", "turek_hron_csm", "evrard", "polytrope", "shu"]),
     "time": Spec("float", None, "compare at this time (default: the last snapshot)", check=positive, nullable=True),
     "window": Spec("floats", None, "the part of the domain along x compared (riemann: the tube between the "
                    "two discontinuities)", length=2, nullable=True),

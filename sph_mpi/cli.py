@@ -148,7 +148,8 @@ def summary_paragraph(s: dict, output: str) -> str:
     return (f"{s['case']}: {s['status']}, {s['steps_this_run']} steps to t = {s['time']:.5g} s in "
             f"{s['wall_seconds']:.1f} s on {s['ranks']} rank(s) ({s['particles']} particles: "
             f"{s['fluid_particles']} fluid, {s['wall_particles']} wall"
-            f"{', ' + str(s['solid_particles']) + ' solid' if s.get('solid_particles') else ''}; {rate_txt}).{bal} "
+            f"{', ' + str(s['solid_particles']) + ' solid' if s.get('solid_particles') else ''}"
+            f"{', ' + str(s['sink_particles']) + ' sink' if s.get('sink_particles') else ''}; {rate_txt}).{bal} "
             f"{len(s['snapshots'])} snapshot(s) and summary.json in {output}.")
 
 

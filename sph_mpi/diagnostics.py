@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from .fields import FLUID, SOLID
+from .fields import FLUID, SINK, SOLID
 
 BUDGET_CHUNK = 1 << 13  # rows per chunk of the energy and momentum sums
 
 
 def budget(comm, st, gravity, strain_energy=None) -> dict:
-    """Total energy and momentum of the fluid or the free solid (collective): kinetic sum m |v|^2 / 2,
+    """Total energy and momentum of the fluid, the free solid and the sinks (collective): kinetic sum m |v|^2 / 2,
     potential -sum m g . x in the body force, internal sum m u when the scheme carries u, a
     solid's strain energy (``strain_energy(st)``: this rank's owned rows') when it has one, and
     under self-gravity (a state with the potential phi) the gravitational energy sum m phi / 2
@@ -19,7 +19,7 @@ def budget(comm, st, gravity, strain_energy=None) -> dict:
     local = np.zeros(4 + st.dim)
     for lo in range(0, st.n_owned, BUDGET_CHUNK):  # in chunks: no temporaries the size of the state
         rows = slice(lo, min(lo + BUDGET_CHUNK, st.n_owned))
-        fl = (st["kind"][rows] == FLUID) | (st["kind"][rows] == SOLID)
+        fl = np.isin(st["kind"][rows], (FLUID, SOLID, SINK))
         m, v, x = st["m"][rows][fl], st["v"][rows][fl], st["x"][rows][fl]
         local += np.concatenate([[0.5 * (m * (v * v).sum(axis=1)).sum(), -(m * (x @ g)).sum(),
                                   (m * st["u"][rows][fl]).sum() if "u" in st.names else 0.0,

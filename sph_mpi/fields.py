@@ -17,10 +17,11 @@ import numpy as np
 
 FLUID, WALL = 0, 1
 # an elastic solid's particle, and one of its particles held in place (a clamp: a solid in every
-# constitutive respect, with its velocity kept at zero); 3 and 4 are reserved (structure
-# interface marker, sink particle)
+# constitutive respect, with its velocity kept at zero); 3 is reserved (structure interface marker)
 SOLID, CLAMPED = 2, 5
-COUNTED = {FLUID: "fluid", WALL: "wall", SOLID: "solid"}  # how a run counts its particles, by builder kind
+SINK = 4      # a sink particle: a point mass that accretes gas (sph_mpi.sinks)
+ACCRETED = 6  # a gas row a sink took this step: removed when the step ends, never written
+COUNTED = {FLUID: "fluid", WALL: "wall", SOLID: "solid", SINK: "sink"}  # a run's particles, by builder kind
 
 
 SCALAR, VECTOR, TENSOR, MATRIX = "scalar", "vector", "tensor", "matrix"  # MATRIX: d x d, row by row
@@ -59,7 +60,8 @@ class Field:
 
 _REGISTRY = [
     Field("id", "id", "i8", SCALAR, "1", "global particle id, assigned once at creation"),
-    Field("kind", "kind", "i1", SCALAR, "1", "0 fluid, 1 wall (dummy particle), 2 elastic solid, 5 clamped solid"),
+    Field("kind", "kind", "i1", SCALAR, "1",
+          "0 fluid, 1 wall (dummy particle), 2 elastic solid, 4 sink, 5 clamped solid"),
     Field("material", "material", "i1", SCALAR, "1", "material code: 0 physics.eos's liquid, then materials: in order"),
     Field("x", "position", "f8", VECTOR, "m", "position"),
     Field("v", "velocity", "f8", VECTOR, "m/s", "velocity"),
@@ -76,6 +78,8 @@ _REGISTRY = [
     Field("vp", "predicted_velocity", "f8", VECTOR, "m/s", "v predicted to the force evaluation's time"),
     Field("up", "predicted_internal_energy", "f8", SCALAR, "J/kg", "u predicted to the force evaluation's time"),
     Field("du", "internal_energy_rate", "f8", SCALAR, "J/kg/s", "du/dt"),
+    Field("spin", "sink_spin", "f8", VECTOR, "kg m^2/s", "a sink's spin: the angular momentum of the gas it "
+          "took, about its own centre of mass"),
     Field("h", "smoothing_length", "f8", SCALAR, "m", "smoothing length"),
     Field("omega", "grad_h_term", "f8", SCALAR, "1", "grad-h correction Omega (Springel & Hernquist 2002)"),
     Field("cs", "sound_speed", "f8", SCALAR, "m/s", "local sound speed"),
@@ -223,6 +227,15 @@ class ParticleState:
         for k in self.conserved:
             a = self._arrays[k]
             a[:n] = a[:n][order]
+
+    def keep_owned(self, keep: np.ndarray) -> None:
+        """Keep the owned rows where ``keep`` holds, in order, in every field (derived ones too: a
+        snapshot after the step reads them); ghosts are dropped."""
+        n = int(np.count_nonzero(keep))
+        for a in self._arrays.values():
+            a[:n] = a[: self.n_owned][keep]
+        self.n_owned, self.n_ghost = n, 0
+        self._views = {}
 
     def conserved_owned(self) -> dict[str, np.ndarray]:
         return {k: self.owned(k) for k in self.conserved}

@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from .fields import SINK
 from .lattice import Builder, _lattice, _product, count_kept
 from .solid_builders import ball_volume
 
@@ -22,7 +23,8 @@ class StretchedSphere(Builder):
 
     def __init__(self, spec, dx, physics):
         self.centre, self.dx = np.array(spec["centre"], float), dx
-        self.R, self.M = float(spec["radius"]), float(spec["mass"])
+        self.R = float(spec["radius"])
+        self.M = float(spec["mass"]) if "mass" in spec else None  # a profile that sets its own mass says so
         n = int(math.ceil(2.0 * self.R / dx - 1e-9))
         self.counts = np.full(3, n, np.int64)
         self.lo = self.centre - 0.5 * n * dx
@@ -38,6 +40,10 @@ class StretchedSphere(Builder):
 
     def internal_energy(self, rho: np.ndarray) -> np.ndarray:
         raise NotImplementedError
+
+    def gas_mass(self) -> float:
+        """The mass the particles share (M; less a central hole's)."""
+        return self.M
 
     def size(self):
         return _product(self.counts)
@@ -67,7 +73,7 @@ class StretchedSphere(Builder):
         # floor, so a surface of vanishing density does not start with an h as wide as the star
         rho = np.maximum(rho, self.density_floor)
         return {"x": x, "v": np.zeros_like(x), "rho": rho, "p": (self.gamma - 1.0) * rho * u,
-                "m": np.full(len(x), self.M / self.kept())}
+                "m": np.full(len(x), self.gas_mass() / self.kept())}
 
 
 class EvrardSphere(StretchedSphere):
@@ -116,3 +122,54 @@ class PolytropeSphere(StretchedSphere):
 
     def internal_energy(self, rho):
         return self.K * rho
+
+
+class SingularIsothermalSphere(StretchedSphere):
+    """Shu's (1977, ApJ 214, 488) singular isothermal sphere, rho = c_s^2 / (2 pi G r^2), the
+    hydrostatic isothermal sphere that collapses from the inside out. M(r) = 2 c_s^2 r / G grows
+    linearly, so the gas between r_in and R is laid at r' = r_in + (R - r_in) f; the mass inside
+    r_in, 2 c_s^2 r_in / G, is a sink at the centre (another builder, the case checks it)."""
+
+    def __init__(self, spec, dx, physics):
+        super().__init__(spec, dx, physics)
+        self.c_s, self.G = float(physics["gas"]["sound_speed"]), float(physics["self_gravity"]["G"])
+        self.r_in = float(spec["inner_radius"])
+        self.M = 2.0 * self.c_s ** 2 * self.R / self.G
+
+    def gas_mass(self):
+        return 2.0 * self.c_s ** 2 * (self.R - self.r_in) / self.G
+
+    def radius_of(self, f):
+        return self.r_in + (self.R - self.r_in) * f
+
+    def density(self, r):
+        return self.c_s ** 2 / (2.0 * math.pi * self.G * r ** 2)
+
+    def internal_energy(self, rho):
+        return np.full(len(rho), self.c_s ** 2 / (self.gamma - 1.0))  # p = c_s^2 rho
+
+
+class Sink(Builder):
+    """One sink particle (kind 4) of the given mass at a point, its gravity softened by
+    physics.sinks.softening (default r_acc / kappa)."""
+
+    kind = SINK
+
+    def __init__(self, spec, physics):
+        from .physics.softening import Softening
+
+        sk = physics["sinks"]
+        self.x = np.array(spec["position"], float)[None, :]
+        self.v = np.zeros_like(self.x) if spec["velocity"] is None else np.array(spec["velocity"], float)[None, :]
+        self.m = float(spec["mass"])
+        kappa = Softening.of(physics["kernel"]).kappa
+        self.h = sk["softening"] if sk["softening"] is not None else sk["radius"] / kappa
+
+    def size(self):
+        return 1
+
+    def points(self, start, stop):
+        n = max(0, min(stop, 1) - start)
+        # a point mass has no gas state: rho and p 0 (the initial state gives it u = 0)
+        return {"x": self.x[:n].copy(), "v": self.v[:n].copy(), "rho": np.zeros(n), "p": np.zeros(n),
+                "m": np.full(n, self.m), "h": np.full(n, float(self.h))}

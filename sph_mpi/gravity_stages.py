@@ -53,7 +53,7 @@ class SelfGravity(Stage):
     name = "self_gravity"
     reads = ("a",)
     writes = ("a", "agrav", "phi")
-    gathers_all = ("x", "m", "h", "id", "agrav")
+    gathers_all = ("x", "m", "h", "id", "kind", "agrav")
 
     def __init__(self, spec: dict, kernel_name: str):
         self.G, self.theta, self.alpha = float(spec["G"]), float(spec["theta"]), float(spec["alpha"])
@@ -71,17 +71,21 @@ class SelfGravity(Stage):
 
     def run(self, s):
         st, everyone, n = s.state, s.everyone, s.n
-        tree = GravityTree.build(everyone["x"], everyone["m"], everyone["h"], ids=everyone["id"],
+        gas = everyone["kind"] == FLUID  # the tree holds the gas; sinks pull by direct summation (sph_mpi.sinks)
+        every = everyone if gas.all() else {f: a[gas] for f, a in everyone.items()}
+        tree = GravityTree.build(every["x"], every["m"], every["h"], ids=every["id"],
                                  kernel=self.kernel_name, leaf_size=self.leaf_size, group_size=self.group_size)
-        a_old = np.linalg.norm(everyone["agrav"], axis=1)
+        a_old = np.linalg.norm(every["agrav"], axis=1)
         # the relative criterion needs a field to be relative to: the first evaluation is geometric
         criterion = self.criterion if a_old.any() else "geometric"
+        mine = np.flatnonzero(st["kind"][:n] == FLUID)  # this rank's gas rows, and where they are in the tree's set
+        rows = np.cumsum(gas)[s.first_owned + mine] - 1
         acc, phi = tree.field(G=self.G, theta=self.theta, criterion=criterion, alpha=self.alpha,
                               a_old=a_old if criterion == "relative" else None, quadrupole=self.quadrupole,
-                              rows=np.arange(s.first_owned, s.first_owned + n))
-        st["agrav"][:n] = acc
-        st["phi"][:n] = phi - self.G * st["m"][:n] * self.psi0 / st["h"][:n]
-        st["a"][:n] += acc
+                              rows=rows)
+        st["agrav"][mine] = acc
+        st["phi"][mine] = phi - self.G * st["m"][mine] * self.psi0 / st["h"][mine]
+        st["a"][mine] += acc
 
 
 class Relaxation(Stage):

@@ -5,13 +5,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from .fields import COUNTED, FIELDS
+from .fields import COUNTED, FIELDS, FLUID
 from .io import slab
 
 
 def initial_rows(comm, scheme, case) -> tuple[dict[str, np.ndarray], dict[str, int]]:
     """This rank's slab of every builder, with ids from an exclusive scan of kept counts; and the
-    global counts of fluid, wall and solid particles."""
+    global counts of fluid, wall, solid and sink particles."""
     sch = scheme
     counts = dict.fromkeys(COUNTED.values(), 0)
     parts = []
@@ -49,9 +49,13 @@ def initial_rows(comm, scheme, case) -> tuple[dict[str, np.ndarray], dict[str, i
             rows[f] = cat(f)
     if "rho" in sch.conserved:  # integrated (continuity); under summation it is recomputed
         rows["rho"] = rho
-    if sch.variable_h:  # gas: u from the EOS, and a first h from the lattice density
-        rows["u"] = cat("p") / ((sch.gamma - 1.0) * rho)
-        rows["h"] = case["physics"]["gas"]["eta"] * (m / rho) ** (1.0 / dim)
+    if sch.variable_h:  # gas: u from the EOS, and a first h from the lattice density (a sink brings its own)
+        gas = rows["kind"] == FLUID
+        rows["u"] = np.where(gas, cat("p") / ((sch.gamma - 1.0) * np.where(gas, rho, 1.0)), 0.0)
+        rows["h"] = case["physics"]["gas"]["eta"] * (m / np.where(gas, rho, 1.0)) ** (1.0 / dim)
+        if any("h" in p for p in parts):
+            given = np.concatenate([p.get("h", np.full(len(p["x"]), np.nan)) for p in parts])
+            rows["h"] = np.where(np.isnan(given), rows["h"], given)
     for f in sch.conserved:  # rates (a, drho, ...) are zero until the first evaluation at t = 0
         if f not in rows:
             k = FIELDS[f].components(dim)

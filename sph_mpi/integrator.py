@@ -7,7 +7,7 @@ One step of length dt, with rates (a, d rho/dt, du/dt) known at the start:
     -- migrate, halo, neighbours; the scheme's stages compute the new rates --
     kick   v += a dt/2   (rho and u are closed by stages of their own, before the EOS needs them)
 
-Fluid and solid rows are integrated; walls are fixed dummy particles (or placed by their
+Fluid, solid and sink rows are integrated; walls are fixed dummy particles (or placed by their
 prescribed motion) and a clamped solid's rows keep the zero velocity momentum gives them.
 
 The next step's dt is the smallest of the limits below over every particle (one Allreduce MIN):
@@ -24,13 +24,13 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .fields import CLAMPED, FLUID, SOLID
+from .fields import CLAMPED, FLUID, SINK, SOLID
 
 
 @njit(inline="always")
 def integrated(k):
-    """Whether rows of kind ``k`` are integrated (fluid and solid; a clamp's rows have a = 0)."""
-    return k == FLUID or k == SOLID or k == CLAMPED
+    """Whether rows of kind ``k`` are integrated (fluid, solid and sinks; a clamp's rows have a = 0)."""
+    return k == FLUID or k == SOLID or k == CLAMPED or k == SINK
 
 
 @njit(cache=True, parallel=True)

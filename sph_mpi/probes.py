@@ -15,11 +15,12 @@
              sample, its id and position from then on (a solid's tip: its displacement)
     sensor   a pressure transducer's reading: the pressure averaged over its face, a wall segment
              (2D), by the pieces of ``force``; a dry piece reads 0
-    budget   the energy, momentum and angular momentum of the moving matter (fluid and free
-             solid particles): kinetic sum m v^2 / 2, potential -sum m g . x of the body force,
+    budget   the energy, momentum and angular momentum of the moving matter (fluid, free
+             solid particles and sinks): kinetic sum m v^2 / 2, potential -sum m g . x of the body force,
              internal sum m u (where the scheme carries u), gravitational sum m phi / 2 (under
-             self-gravity), their total, sum m v and sum m x x v (its z component in 2D): the
-             run's diagnostics as a time series
+             self-gravity), their total, sum m v and sum m x x v (its z component in 2D; plus
+             the sinks' spins): the run's diagnostics as a time series
+    sinks    how many sink particles there are and their mass in all (the accretion's record)
 
 A probe is a pure function of this rank's owned rows: :meth:`Probe.contributions` gives the ids of
 the rows that count and what each adds; :meth:`Probe.combine` turns every rank's contributions,
@@ -35,7 +36,7 @@ from abc import ABC, abstractmethod
 import numpy as np
 
 from .errors import CaseError
-from .fields import FIELDS, FLUID, SOLID, VECTOR
+from .fields import FIELDS, FLUID, SINK, SOLID, VECTOR
 from .kernels import get_kernel
 
 
@@ -247,8 +248,9 @@ class BudgetProbe(Probe):
     def __init__(self, name, dim: int, gravity, state_fields):
         self.dim, self.g = dim, np.asarray(gravity, float)
         self.internal, self.gravitational = "u" in state_fields, "phi" in state_fields
+        self.spins = "spin" in state_fields  # sinks: the angular momentum they took in is their spin
         self.fields = ("id", "kind", "x", "v", "m") + (("u",) if self.internal else ()) + (
-            ("phi",) if self.gravitational else ())
+            ("phi",) if self.gravitational else ()) + (("spin",) if self.spins else ())
         axes = "xyz"[:dim]
         spins = {1: "", 2: "z", 3: "xyz"}[dim]
         super().__init__(name, [(f"{name}.{e}", "J") for e in ("kinetic", "potential", "internal", "gravitational",
@@ -256,7 +258,7 @@ class BudgetProbe(Probe):
                          + [(f"{name}.p{a}", "kg m/s") for a in axes] + [(f"{name}.L{a}", "kg m^2/s") for a in spins])
 
     def contributions(self, rows):
-        moving = (rows["kind"] == FLUID) | (rows["kind"] == SOLID)
+        moving = np.isin(rows["kind"], (FLUID, SOLID, SINK))
         m, x, v = rows["m"][moving], rows["x"][moving], rows["v"][moving]
         zero = np.zeros(len(m))
         cols = [0.5 * m * (v * v).sum(axis=1), -m * (x @ self.g), m * rows["u"][moving] if self.internal else zero,
@@ -265,12 +267,29 @@ class BudgetProbe(Probe):
         if self.dim == 2:
             cols.append(m * (x[:, 0] * v[:, 1] - x[:, 1] * v[:, 0]))
         elif self.dim == 3:
-            cols += [m * np.cross(x, v)[:, d] for d in range(3)]
+            L = m[:, None] * np.cross(x, v) + (rows["spin"][moving] if self.spins else 0.0)
+            cols += [L[:, d] for d in range(3)]
         return rows["id"][moving], np.column_stack(cols)
 
     def combine(self, values):
         s = values.sum(axis=0)  # rows in id order: the same sum on any number of ranks
         return [float(v) for v in s[:4]] + [float(s[:4].sum())] + [float(v) for v in s[4:]]
+
+
+class SinksProbe(Probe):
+    """The number of sinks and their total mass."""
+
+    fields = ("id", "kind", "m")
+
+    def __init__(self, name):
+        super().__init__(name, [(f"{name}.count", "1"), (f"{name}.mass", "kg")])
+
+    def contributions(self, rows):
+        sink = rows["kind"] == SINK
+        return rows["id"][sink], np.column_stack([np.ones(int(sink.sum())), rows["m"][sink]])
+
+    def combine(self, values):
+        return [float(len(values)), float(values[:, 1].sum()) if len(values) else 0.0]
 
 
 _COMPONENTS = {"x": 0, "y": 1, "z": 2}
@@ -314,6 +333,10 @@ def build_probes(case: dict, state_fields) -> list[Probe]:
             probes.append(TracerProbe(name, pr["at"], kernel.support(h)))
         elif kind == "budget":
             probes.append(BudgetProbe(name, dim, ph["gravity"], state_fields))
+        elif kind == "sinks":
+            if "spin" not in state_fields:
+                raise CaseError(f"{path}.type: a sinks probe needs physics.sinks")
+            probes.append(SinksProbe(name))
         elif kind == "sensor":
             probes.append(SensorProbe(name, pr["from"], pr["to"], pr["points"], kernel, h))
         else:

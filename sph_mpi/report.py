@@ -61,6 +61,7 @@ def summary(sim, steps: int, stepping_seconds: float, status: str) -> dict:
         "fluid_particles": counts["fluid"],
         "wall_particles": counts["wall"],
         "solid_particles": counts.get("solid", 0),
+        "sink_particles": counts.get("sink", 0),  # at the start: a sinks probe follows them
         "ranks": comm.size,
         "particle_steps_per_second": rate(n),
         "fluid_particle_steps_per_second": rate(counts["fluid"]),

@@ -52,7 +52,8 @@ def describe(case: dict, scheme) -> list[str]:
              f"(dx = {scheme.dx:.4g} m), h = {scheme.h:.4g} m, kernel {scheme.kernel.name}, "
              f"support {scheme.radius:.4g} m",
              f"particles: {counts['fluid']} fluid, {counts['wall']} wall"
-             + (f", {counts['solid']} solid" if counts["solid"] else ""),
+             + (f", {counts['solid']} solid" if counts["solid"] else "")
+             + (f", {counts['sink']} sink" if counts["sink"] else ""),
              f"memory: {row} bytes per particle in the state; a run holds 2.9-3.4x that (benchmarks/memory.py), "
              f"never under {MEMORY_ROWS_AT_LEAST:g}x: {MEMORY_ROWS_AT_LEAST * row * n / 1024.0**3:.3g} GiB "
              "over all ranks",

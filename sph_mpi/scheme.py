@@ -23,9 +23,9 @@ from .materials import material_table
 from .motion import BodyForce, MovingWalls, PrescribedMotion
 from .physics import gas, rheology
 from .reach import FixedReach, SmoothingLengthReach
-from .stages import (Continuity, CloseDensity, DensityAndSmoothingLength, DensitySummation, EquationOfState,
-                     GasForces, IdealGas, Momentum, MomentumTVF, NumberDensity, ParticleShifting, ShearViscosity,
-                     Stage, StrainRate, ViscositySwitch, WallState)
+from .gas_stages import BarotropicGas, DensityAndSmoothingLength, GasForces, IdealGas, ViscositySwitch
+from .stages import (Continuity, CloseDensity, DensitySummation, EquationOfState, Momentum, MomentumTVF,
+                     NumberDensity, ParticleShifting, ShearViscosity, Stage, StrainRate, WallState)
 
 # a particle's identity, kind, material and mass: fixed for its life (SPH particles carry constant mass)
 PARTICLE_CONSTANTS = ("id", "kind", "material", "m")
@@ -162,13 +162,17 @@ def plan_exchanges(stages: list[Stage], always: tuple = ("x", "id", "kind")):
 
 
 def build_gas_scheme(case: dict) -> Scheme:
-    """Compressible SPH: density and h, EOS, viscosity switch, forces; u integrated like v."""
+    """Compressible SPH: density and h, EOS, viscosity switch, forces; u integrated like v (an
+    adiabatic gas; a barotropic one's u follows from rho), then self-gravity and sinks."""
     dim, ph, g = case["dim"], case["physics"], case["physics"]["gas"]
     dx = case["length"] / case["resolution"]
     kernel = get_kernel(ph["kernel"], dim)
-    gravity = ph.get("self_gravity")
-    stages = [DensityAndSmoothingLength(kernel, g["eta"]), IdealGas(g["gamma"]),
-              ViscositySwitch(g["alpha"], g["switch"]), GasForces(kernel, g["conductivity"], gravity is not None)]
+    gravity, sinks = ph.get("self_gravity"), ph.get("sinks")
+    adiabatic = g["eos"] == "adiabatic"
+    eos = IdealGas(g["gamma"]) if adiabatic else BarotropicGas(g["gamma"], g["sound_speed"], g["rho_crit"])
+    # a barotropic gas has no u of its own to conduct
+    stages = [DensityAndSmoothingLength(kernel, g["eta"]), eos, ViscositySwitch(g["alpha"], g["switch"]),
+              GasForces(kernel, g["conductivity"] if adiabatic else 0.0, gravity is not None)]
     fields = ["id", "kind", "x", "v", "m", "u", "h", "rho", "p", "cs", "omega", "divv", "curlv", "alpha",
               "a", "du", "vsig", "vp", "up"]
     # vp and up are formed before the exchange point and read after it: they travel with the particles
@@ -182,17 +186,24 @@ def build_gas_scheme(case: dict) -> Scheme:
             stages.append(Relaxation(gravity["relax_until"], gravity["relax_timescale"]))
         fields += ["agrav", "phi", "gz"]
         conserved += ["agrav", "phi"]  # the relative criterion's last field; the budget after a restart
+    if sinks is not None:
+        from .sink_stages import Sinks
+
+        stages.append(Sinks(sinks, gravity["G"], ph["kernel"]))
+        fields.append("spin")
+        conserved.append("spin")
     h = g["eta"] * dx
+    integrated = [("v", "a"), ("u", "du")] if adiabatic else [("v", "a")]
     scheme = Scheme(dim=dim, kernel=kernel, h=h, dx=dx, radius=kernel.support(h), c0=0.0, nu=0.0,
                     cfl=case["time"]["cfl"], dt_fixed=case["time"]["dt"], fields=fields, conserved=conserved,
-                    kicks=[("v", "a"), ("u", "du")], closes=[("v", "a"), ("u", "du")], stages=stages,
+                    kicks=integrated, closes=integrated, stages=stages,
                     has_walls=False, advection=Advection(), reach=SmoothingLengthReach(kernel.kappa, g["h_max_factor"]),
                     variable_h=True, gamma=g["gamma"], builders=make_builders(case),
-                    predict=[("vp", "v", "a"), ("up", "u", "du")])
+                    predict=[("vp", "v", "a"), ("up", "u", "du")] if adiabatic else [("vp", "v", "a")])
     # h must reach the ghosts before the neighbour list is built (the pair reach is max(h_i, h_j))
     scheme.halo_fields, scheme.program = plan_exchanges(stages, always=("x", "id", "kind", "h"))
     scheme.output_fields = ["id", "kind", "x", "v", "rho", "p", "m", "u", "h"] + (
-        ["agrav", "phi"] if gravity is not None else [])
+        ["agrav", "phi"] if gravity is not None else []) + (["spin"] if sinks is not None else [])
     return scheme
 
 

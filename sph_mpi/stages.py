@@ -18,7 +18,7 @@ import numpy as np
 from . import operators
 from .fields import FLUID, WALL, tensor_index
 from .integrator import kick_scalar, kick_vector
-from .physics import gas, rheology, shifting, tvf, walls, wcsph
+from .physics import rheology, shifting, tvf, walls, wcsph
 from .scratch import Scratch
 
 EOS_CODES = {"linear": wcsph.EOS_LINEAR, "tait": wcsph.EOS_TAIT}
@@ -61,12 +61,19 @@ class Stage:
     writes_kind = None  # a kind code: the stage writes the rows of that kind only (a typed refresh after it)
     reports = False  # run() leaves a status (status()) that the driver must agree on over all ranks
     gathers_all: tuple = ()  # fields of every rank's owned rows the stage needs (a global tree's input)
+    # the stage may mark rows ACCRETED (removed when the step ends) or change a row's kind: the
+    # stepper then compacts the rows and plans the halo afresh (the sinks)
+    changes_rows = False
 
     def describe(self) -> str:
         return self.name
 
     def status(self) -> int:
         return 0
+
+    def rows_changed(self) -> bool:
+        """With ``changes_rows``: whether this step changed rows (every rank must give the same answer)."""
+        return False
 
     def run(self, s: StepData) -> None:  # pragma: no cover - every stage overrides it
         raise NotImplementedError
@@ -334,102 +341,6 @@ class ParticleShifting(_KernelStage):
         shifting.shifting_velocity(x=st["x"], v=st["v"], m=st["m"], rho=st["rho"], kind=st["kind"], half=s.nl.half,
                                    **self.kernel, n=s.n, dx=self.dx, A=self.A, R=self.R, surface=self.surface, acc=acc,
                                    vs=st["vs"])
-
-
-class DensityAndSmoothingLength(_KernelStage):
-    """Solve h and rho together per particle (Newton); Omega, div v and curl v at the solution
-    (of the predicted velocity vp).
-
-    status(): 1 if some h reached the neighbour list's reach (the driver widens it and repeats
-    the step's exchange), 2 if an iteration did not converge.
-    """
-
-    name = "density_and_h"
-    reads = ("kind", "m")
-    gathers = ("x", "vp", "m", "kind")
-    writes = ("h", "rho", "omega", "divv", "curlv")
-    reports = True
-
-    def __init__(self, kernel, eta):
-        self.k, self.eta = kernel, float(eta)
-        self.reach = None  # the h each row may grow to: set by the driver with the neighbour list
-        self._flag = np.zeros(0, np.int8)
-
-    def describe(self):
-        return f"density_and_h: rho = sum m W(h_i), h = {self.eta:g} (m / rho)^(1/d), grad-h Omega, div v, curl v"
-
-    def run(self, s):
-        st = s.state
-        if self._flag.shape[0] < s.n:
-            self._flag = np.zeros(2 * s.n, np.int8)
-        # a per-particle Newton iteration: it needs each row's neighbours in one place (the gather view)
-        full = s.nl.full()
-        gas.density_and_h(st["x"], st["vp"], st["m"], st["h"], st["kind"], full.start, full.nbr, self.k.code,
-                          self.k.dim, self.k.sigma, s.n, self.eta, self.reach, 1e-8, 50, st["rho"], st["omega"],
-                          st["divv"], st["curlv"], self._flag)
-        self._n = s.n
-
-    def status(self):
-        return int(self._flag[: self._n].max()) if self._n else 0
-
-
-class IdealGas(Stage):
-    name = "ideal_gas"
-    reads = ("rho", "up", "kind")
-    writes = ("p", "cs")
-    per_row = True
-
-    def __init__(self, gamma):
-        self.gamma = float(gamma)
-
-    def describe(self):
-        return f"ideal_gas: p = (gamma - 1) rho u, gamma {self.gamma:g}"
-
-    def run(self, s):
-        st = s.state
-        gas.ideal_gas(st["rho"], st["up"], st["kind"], s.n, self.gamma, st["p"], st["cs"])
-
-
-class ViscositySwitch(Stage):
-    name = "viscosity_switch"
-    reads = ("divv", "curlv", "cs", "h", "kind")
-    writes = ("alpha",)
-    per_row = True
-
-    def __init__(self, alpha, switch):
-        self.alpha, self.switch = float(alpha), switch == "balsara"
-
-    def describe(self):
-        return f"viscosity_switch: alpha {self.alpha:g}" + (" x Balsara (1995) factor" if self.switch else "")
-
-    def run(self, s):
-        st = s.state
-        gas.balsara(st["divv"], st["curlv"], st["cs"], st["h"], st["kind"], s.n, self.alpha, self.switch, st["alpha"])
-
-
-class GasForces(Stage):
-    name = "gas_forces"
-    reads = ("kind",)
-    writes = ("a", "du", "vsig")
-
-    def __init__(self, kernel, alpha_u, self_gravity=False):
-        self.k, self.alpha_u = kernel, float(alpha_u)
-        self.self_gravity = bool(self_gravity)  # the softening's grad-h term gz rides on the pressure force
-        self.gathers = ("x", "vp", "m", "rho", "p", "cs", "h", "omega", "up", "alpha", "kind") + (
-            ("gz",) if self_gravity else ())
-
-    def describe(self):
-        return ("gas_forces: grad-h pressure force and p dV work, Monaghan viscosity, conductivity "
-                f"(alpha_u {self.alpha_u:g}), signal speeds"
-                + (", self-gravity's grad-h term (G / 2) zeta / Omega" if self.self_gravity else ""))
-
-    def run(self, s):
-        st = s.state
-        gas.gas_forces(x=st["x"], v=st["vp"], m=st["m"], rho=st["rho"], p=st["p"], cs=st["cs"], h=st["h"],
-                       omega=st["omega"], u=st["up"], alpha=st["alpha"], kind=st["kind"], half=s.nl.half,
-                       code=self.k.code, dim=self.k.dim, sigma=self.k.sigma, n=s.n, alpha_u=self.alpha_u,
-                       gz=st["gz"] if self.self_gravity else EMPTY, a=st["a"], du=st["du"], vsig=st["vsig"],
-                       with_gz=self.self_gravity)
 
 
 class StrainRate(_KernelStage):

@@ -23,6 +23,7 @@ from mpi4py import MPI
 
 from . import exchange_check
 from .exchange_check import ExchangeCheck
+from .fields import ACCRETED
 from .halo_keeper import HaloKeeper
 from .integrator import kick_scalar, kick_vector
 from .cells import CellGrid, cell_order
@@ -84,7 +85,15 @@ class Stepper:
         self.predict(0.5 * dt)
 
     def second_half(self, dt: float) -> None:
+        """The closing kick; then the rows a sink took this step are removed."""
         kick(self.state, self.scheme.closes, self.state.n_owned, 0.5 * dt)
+        if any(stage.changes_rows and stage.rows_changed() for stage in self.scheme.stages):
+            st = self.state
+            st.keep_owned(st.owned("kind") != ACCRETED)
+            self.halo.forget()  # its rows are gone or changed kind: the next exchange plans afresh
+            bal = self.balance
+            bal.count(st.owned("kind"))
+            bal.total = self.comm.allreduce(bal.load) if self.comm.size > 1 else bal.load
 
     def exchange(self, step: int, reorder: bool = False) -> None:
         """Migrate, [reorder], halo plan and exchange, cell list, neighbour list."""

@@ -74,6 +74,7 @@ PLANS = {
     "turek_hron_csm3_2d": _plan((4, 6, 10), (10, 14, 20)),
     "evrard_3d": _plan((8, 10, 12), (10, 16, 24)),  # 268 .. 7.2k particles
     "polytrope_3d": _plan((8, 10, 12), (10, 16, 24)),
+    "shu_collapse_3d": _plan((12, 16, 20), (16, 24, 32)),  # 900 .. 17k particles
 }
 
 

@@ -12,6 +12,10 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPTS = ROOT / "tests" / "mpi" / "scripts"
+# an isothermal Evrard sphere that makes a sink (about step 30, t = 0.38) and feeds it: rows removed,
+# one row's kind changed, between the steps of the MPI tests
+SINK_CASE = ["evrard_3d", "--set", "resolution=10", "--set", "physics.gas.eos=isothermal",
+             "--set", "physics.gas.sound_speed=0.05", "--set", "physics.sinks={radius: 0.1, rho_crit: 5}"]
 
 # Every test process shares one numba cache, so each kernel compiles once per machine.
 os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".numba_cache"))

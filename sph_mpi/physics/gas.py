@@ -37,7 +37,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from ..fields import FLUID
+from ..fields import FLUID, SINK
 from ..kernels import shape, shape_slope
 from ..specialise import by_dimension
 from .pairs import pair_walk, scalar, vector
@@ -67,6 +67,8 @@ def _density_and_h(x, v, m, h, kind, start, nbr, code, dim, sigma, n, eta, h_lim
             drdh = 0.0
             for k in range(start[i], start[i + 1]):
                 j = nbr[k]
+                if kind[j] != FLUID:
+                    continue  # a sink is a point mass: its gravity is its own stage's, not in rho
                 r2 = 0.0
                 for d in range(dim):
                     dd = x[i, d] - x[j, d]
@@ -110,6 +112,8 @@ def _density_and_h(x, v, m, h, kind, start, nbr, code, dim, sigma, n, eta, h_lim
         c2 = 0.0
         for k in range(start[i], start[i + 1]):
             j = nbr[k]
+            if kind[j] != FLUID:
+                continue
             r2 = 0.0
             vr = 0.0
             for d in range(dim):
@@ -158,6 +162,27 @@ def ideal_gas(rho, u, kind, n, gamma, p, cs):
 
 
 @njit(cache=True, parallel=True)
+def barotropic_gas(rho, kind, n, gamma, c_iso, rho_crit, p, cs, u):
+    """p = c_s^2 rho sqrt(1 + (rho / rho_crit)^(2 (gamma - 1))) on rows [0, n): isothermal below
+    rho_crit, adiabatic of index gamma above (Bate, Bonnell & Bromm 2003, MNRAS 339, 577; with
+    rho_crit = inf the isothermal gas p = c_s^2 rho). The sound speed is dp/drho:
+
+        c^2 = c_s^2 (1 + gamma x) / sqrt(1 + x),   x = (rho / rho_crit)^(2 (gamma - 1)).
+
+    u = p / ((gamma - 1) rho) is written for what reads it (the sinks' thermal energy, the budget):
+    the thermal energy of a gas of that index at the EOS's temperature, not integrated (the gas
+    exchanges heat with a bath that keeps its temperature)."""
+    for i in prange(n):
+        if kind[i] != FLUID:
+            continue
+        x = (rho[i] / rho_crit) ** (2.0 * (gamma - 1.0))
+        s = np.sqrt(1.0 + x)
+        p[i] = c_iso * c_iso * rho[i] * s
+        cs[i] = c_iso * np.sqrt((1.0 + gamma * x) / s)
+        u[i] = p[i] / ((gamma - 1.0) * rho[i])
+
+
+@njit(cache=True, parallel=True)
 def balsara(divv, curlv, cs, h, kind, n, alpha, switch, out):
     """alpha_i = alpha f_i, f_i = |div v| / (|div v| + |curl v| + 1e-4 c / h) (or alpha: no switch)."""
     for i in prange(n):
@@ -173,9 +198,11 @@ def balsara(divv, curlv, cs, h, kind, n, alpha, switch, out):
 @njit(inline="always")
 def _gas_pair(x, v, m, rho, p, cs, h, omega, u, alpha, kind, i, j, code, dim, sigma, alpha_u, gz, with_gz):
     """One pair's terms: (a_i along r_ij, du_i, a_j along r_ij, du_j, signal speed); the
-    accelerations are coefficients of r_ij (a_i = c_i r_ij), zero for a row that is not fluid.
+    accelerations are coefficients of r_ij (a_i = c_i r_ij), zero for a pair with a sink in it.
     ``with_gz``: self-gravity's grad-h term, (G / 2) zeta / Omega beside p / (Omega rho^2) in the
     force (not in the p dV work; :func:`sph_mpi.physics.softening.softening_grad_h`)."""
+    if kind[i] != FLUID or kind[j] != FLUID:
+        return 0.0, 0.0, 0.0, 0.0, 0.0  # a sink takes no pressure: its gravity is the sinks' stage's
     r2 = 0.0
     for d in range(dim):
         dd = x[i, d] - x[j, d]
@@ -217,9 +244,7 @@ def _gas_pair(x, v, m, rho, p, cs, h, omega, u, alpha, kind, i, j, code, dim, si
         du_i += cond
         du_j -= cond
     e = bracket / r
-    mi = m[i] if kind[j] == FLUID else 0.0
-    mj = m[j] if kind[i] == FLUID else 0.0
-    return -mj * e, mj * du_i, mi * e, mi * du_j, sig
+    return -m[j] * e, m[j] * du_i, m[i] * e, m[i] * du_j, sig
 
 
 @njit(inline="always")
@@ -252,13 +277,14 @@ def _gas_forces(x, v, m, rho, p, cs, h, omega, u, alpha, kind, half, code, dim, 
 
 @njit(cache=True)
 def courant_dt(h, vsig, a, kind, n, cfl):
-    """min_i of C h_i / v_sig,i and 0.25 sqrt(h_i / |a_i|) over fluid rows."""
+    """min_i of C h_i / v_sig,i and 0.25 sqrt(h_i / |a_i|) over fluid rows; a sink's, whose h is
+    its softening length, by the second alone (its orbit about another sink, Bate et al. 1995)."""
     dim = a.shape[1]
     best = np.inf
     for i in range(n):
-        if kind[i] != FLUID:
+        if kind[i] != FLUID and kind[i] != SINK:
             continue
-        if vsig[i] > 0.0:
+        if kind[i] == FLUID and vsig[i] > 0.0:
             t = cfl * h[i] / vsig[i]
             if t < best:
                 best = t

@@ -208,6 +208,8 @@ def softening_grad_h(x, m, h, rho, kind, start, nbr, n, kappa, bounds, psi, mu, 
         s = 0.0
         for k in range(start[i], start[i + 1]):
             j = nbr[k]
+            if kind[j] != FLUID:
+                continue  # a sink's softening is its own (sph_mpi.sinks), fixed, with no grad-h term
             dx, dy, dz = x[i, 0] - x[j, 0], x[i, 1] - x[j, 1], x[i, 2] - x[j, 2]
             s += m[j] * potential_h_slope(np.sqrt(dx * dx + dy * dy + dz * dz), hi, kappa, bounds, psi, mu)
         gz[i] = 0.5 * G * (-hi / (3.0 * rho[i])) * s

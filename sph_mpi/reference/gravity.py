@@ -13,6 +13,10 @@ Evrard's (1988, MNRAS 235, 911) collapse of a cold sphere (rho = M / (2 pi R^2 r
 has no closed form; its continuous profile starts with W = -(2/3) G M^2 / R, and its total energy
 is a constant of the motion the scheme must keep (:func:`evrard`). A polytrope of index 1 in
 equilibrium must stay as it is (:func:`polytrope`).
+
+Shu's (1977, ApJ 214, 488) singular isothermal sphere, rho = c_s^2 / (2 pi G r^2), collapses from
+the inside out: an expansion wave runs out at c_s, the gas inside it falls in, and the mass at the
+centre grows at the constant rate m_0 c_s^3 / G with m_0 = 0.975 (his Table 2) (:func:`shu`).
 """
 
 from __future__ import annotations
@@ -20,7 +24,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..io import read_snapshot
-from .liquids import snapshots
+from .liquids import probe_history, snapshots
+
+SHU_M0 = 0.975  # Shu (1977), the expansion-wave solution's reduced accretion rate
 
 
 def plummer_sphere(n: int, seed: int = 0, a: float = 1.0, mass: float = 1.0, r_max: float = 30.0):
@@ -121,3 +127,26 @@ def polytrope(case, run_dir) -> dict:
             "error_start_central_density": float(rho_c[0] / exact_rho_c - 1.0),
             "error_start_half_mass_radius": float(r_half[0] / (0.5 * (lo + hi) * b["radius"] / np.pi) - 1.0),
             "central_density_end": float(rho_c[-1]), "time": float(t[-1])}
+
+
+def shu(case, run_dir) -> dict:
+    """The sinks' accretion rate in Shu's collapse: the least-squares slope of the sinks' mass
+    (the ``sinks`` probe) against time over [3 r_in / c_s, R / (2 c_s)], against 0.975 c_s^3 / G.
+    The window opens once the gas that stood at the inner edge r_in has had time to fall in, and
+    closes when the rarefaction running in from the sphere's free surface at c_s meets the
+    expansion wave running out (at r = R / 2): up to then the collapse is Shu's, after it the
+    truncated sphere's."""
+    b = next(b for b in case["particles"] if b["type"] == "singular_isothermal_sphere")
+    c_s, G = case["physics"]["gas"]["sound_speed"], case["physics"]["self_gravity"]["G"]
+    history = probe_history(case, run_dir, "sinks", column="mass")
+    if history is None:
+        raise ValueError(f"{run_dir}: Shu's collapse is measured by a sinks probe in probes.csv")
+    t, mass = history
+    lo, hi = 3.0 * b["inner_radius"] / c_s, 0.5 * b["radius"] / c_s
+    inside = (t >= lo) & (t <= hi)
+    if np.count_nonzero(inside) < 3:
+        raise ValueError(f"{run_dir}: fewer than 3 samples of the sinks' mass in t = [{lo:g}, {hi:g}]")
+    rate = float(np.polyfit(t[inside], mass[inside], 1)[0])
+    exact = SHU_M0 * c_s ** 3 / G
+    return {"error_accretion_rate": rate / exact - 1.0, "accretion_rate": rate, "exact_accretion_rate": exact,
+            "window": [lo, hi], "sink_mass_end": float(mass[-1]), "time": float(t[-1])}

@@ -4,7 +4,7 @@ is caught."""
 
 import numpy as np
 import pytest
-from conftest import run_cli
+from conftest import SINK_CASE, run_cli
 
 from sph_mpi import stages
 from sph_mpi.case import load_case
@@ -30,6 +30,7 @@ ONE_OF_EACH = {
     "solid_wall": ["rod_impact_2d"],  # the wall springs after momentum, on owned rows
     "self_gravity": ["evrard_3d", "--set", "resolution=10"],  # gz gathered by the gas forces; the tree's rows
     "relaxation": ["polytrope_3d", "--set", "resolution=8"],   # a star's damping after the tree, owned rows
+    "sinks": SINK_CASE,  # the sinks' forces, accretion and creation on owned rows; rows removed after the step
 }
 
 

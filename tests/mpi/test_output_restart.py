@@ -12,7 +12,7 @@ import xml.etree.ElementTree as ET
 import h5py
 import numpy as np
 import pytest
-from conftest import ROOT, mpirun_env, run_cli
+from conftest import ROOT, SINK_CASE, mpirun_env, run_cli
 
 from sph_mpi.io import read_snapshot
 
@@ -84,6 +84,8 @@ RESTARTED = {
     # a collapsing sphere: the last field (the relative criterion's) and the potential (the budget) travel
     "self_gravity": ["evrard_3d", "--set", "resolution=10", "--set", "physics.self_gravity.criterion=relative",
                      "--set", "output.every=null", "--set", "output.every_steps=20"],
+    # a sink made in the restarted part (about step 30) from the gas that the checkpoint holds
+    "sinks": [*SINK_CASE, "--set", "output.every=null", "--set", "output.every_steps=20"],
 }
 
 
@@ -112,12 +114,14 @@ def test_restart_on_another_rank_count_is_bitwise(tmp_path, name):
                              "predicted_internal_energy"},
              "hyperelastic": {"initial_position", "reference_neighbours", "deformation_gradient"},
              "solid_wall": {"wall_contact_energy"},
-             "self_gravity": {"gravitational_acceleration", "gravitational_potential"}}
+             "self_gravity": {"gravitational_acceleration", "gravitational_potential"}, "sinks": {"sink_spin"}}
     assert extra.get(name, set()) <= set(fa), sorted(fa)  # the new physics' fields are in the checkpoint
     if name == "blood":
         assert {"viscosity", "shear_rate"} <= set(sa) and np.ptp(sa["viscosity"][sa["kind"] == 0]) > 0
     if name == "solid":
         assert "stress" in sa and np.abs(sa["stress"]).max() > 0
+    if name == "sinks":  # the restarted part made the sink and fed it
+        assert np.count_nonzero(fb["kind"] == 4) == 1 and len(fb["kind"]) < summary["particles"]
 
 
 def test_restart_keeps_physics_but_may_change_output_and_end(tmp_path):

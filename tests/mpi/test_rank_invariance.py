@@ -4,7 +4,7 @@ import json
 
 import numpy as np
 import pytest
-from conftest import run_cli
+from conftest import SINK_CASE, run_cli
 
 from sph_mpi.io import read_snapshot
 
@@ -74,6 +74,10 @@ CASES = {
     # ... opened by GADGET's relative criterion, against every particle's last field
     "self_gravity_relative": ["evrard_3d", "--set", "resolution=10",
                               "--set", "physics.self_gravity.criterion=relative"],
+    # an isothermal collapse that makes a sink (about step 30) and feeds it: rows removed, a kind changed
+    "sinks": SINK_CASE,
+    # Shu's sphere: a sink from the start, accreting every few steps
+    "shu": ["shu_collapse_3d", "--set", "resolution=12"],
     # a piston moved by its prescribed motion: moving dummy particles migrate, wall model with a_w
     "moving_walls": ["wave_maker_2d", "--set", "resolution=8", "--set", "output.start=0",
                      "--set", "particles.2.motion.period=0.2", "--set", "particles.2.motion.ramp=0"],
@@ -135,6 +139,7 @@ THREADED = {
     "sod": ["sod_1d", "--set", "resolution=400"],                            # gas, adaptive h
     "dam_break_3d": ["dam_break_3d", "--set", "resolution=8"],               # 3D
     "self_gravity": ["evrard_3d", "--set", "resolution=10"],                 # tree groups walked by threads
+    "sinks": SINK_CASE,                                                          # sink forces over threads
 }
 
 
