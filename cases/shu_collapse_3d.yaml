@@ -5,7 +5,8 @@ description: >
   runs out at c_s. The mass inside r_in = 0.05 is a sink at the centre from the start; it accretes
   the infall at the constant rate 0.975 c_s^3 / G. The rate is measured from t = 3 r_in / c_s, once
   the gas at the inner edge has fallen in, to R / (2 c_s), when the rarefaction running in from the
-  free surface meets the expansion wave.
+  free surface meets the expansion wave. The viscosity acts where the compression grows (Cullen &
+  Dehnen's switch): the infall converges everywhere but is no shock.
 dim: 3
 length: 2.0          # the sphere's diameter
 resolution: 32       # lattice points across it before the radial stretch (17k particles)
@@ -23,11 +24,11 @@ particles:
 physics:
   scheme: gas
   kernel: cubic_spline
-  gas: {eos: isothermal, sound_speed: 1.0, eta: 1.2, alpha: 1.0, switch: balsara, h_max_factor: 100.0}
+  gas: {eos: isothermal, sound_speed: 1.0, eta: 1.2, alpha: 1.0, switch: cullen_dehnen, h_max_factor: 100.0}
   self_gravity: {G: 1.0}
   sinks: {radius: 0.05, create: false}
 time:
-  end: 0.6
+  end: 0.5
   cfl: 0.25
 output:
   every: 0.1

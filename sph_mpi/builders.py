@@ -19,7 +19,7 @@ import numpy as np
 from .fields import WALL
 from .lattice import LATTICE_CHUNK, Builder, _centres_within, _counts, _lattice, _product
 from .materials import material_table
-from .gravity_builders import EvrardSphere, PolytropeSphere, SingularIsothermalSphere, Sink
+from .gravity_builders import EvrardSphere, JeansWave, PolytropeSphere, SingularIsothermalSphere, Sink
 from .solid_builders import CantileverPlate, SolidBall, SolidBlock, SolidCylinder
 
 
@@ -221,6 +221,8 @@ def make_builders(case: dict) -> list[Builder]:
                         "singular_isothermal_sphere": SingularIsothermalSphere}[t](spec, dx, physics))
         elif t == "sink":
             out.append(Sink(spec, physics))
+        elif t == "jeans_wave":
+            out.append(JeansWave(spec, dx, physics, case["domain"]))
         elif t == "solid_block":
             out.append(SolidBlock(spec, dx, physics["solid"]))
         elif t == "cantilever_plate":

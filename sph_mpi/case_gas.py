@@ -8,7 +8,7 @@ import math
 from .errors import fail
 
 GAS_BUILDERS = ("shock_tube", "sedov", "noh", "evrard_sphere", "polytrope_sphere", "singular_isothermal_sphere",
-                "sink")
+                "sink", "jeans_wave")
 
 
 def check_gas(c: dict) -> None:
@@ -37,8 +37,19 @@ def check_gas(c: dict) -> None:
             if g[k] is not None:
                 fail(f"physics.gas.{k}", "applies to the isothermal and barotropic EOS; physics.gas.eos is adiabatic")
     gravity, sinks = ph.get("self_gravity"), ph.get("sinks")
-    if gravity is not None and dim != 3:
-        fail("physics.self_gravity", f"is three-dimensional (the tree is an octree); dim is {dim}")
+    if gravity is not None and gravity["solver"] == "tree" and gravity["mesh_cells"] is not None:
+        fail("physics.self_gravity.mesh_cells", "applies to solver: mesh")
+    if gravity is not None:
+        if dim != 3:
+            fail("physics.self_gravity", f"is three-dimensional (the tree is an octree); dim is {dim}")
+        periodic = c["domain"]["periodic"]
+        if gravity["solver"] == "tree" and any(periodic):
+            fail("physics.self_gravity.solver", "the tree's gravity is that of open space, not of periodic images: "
+                 "in a periodic box use solver: mesh")
+        if gravity["solver"] == "mesh" and not all(periodic):
+            fail("physics.self_gravity.solver", "a mesh's gravity is periodic: make every axis of domain.periodic true")
+        if gravity["solver"] == "mesh" and sinks is not None:
+            fail("physics.sinks", "sum their gravity directly, in open space: use the tree (solver: tree)")
     if sinks is not None:
         if gravity is None:
             fail("physics.sinks", "need physics.self_gravity (a sink is a point mass)")
@@ -54,6 +65,8 @@ def check_gas(c: dict) -> None:
     for i, b in enumerate(c["particles"]):
         if b["type"] == "singular_isothermal_sphere":
             _check_singular_isothermal_sphere(c, b, f"particles[{i}]")
+        if b["type"] == "jeans_wave":
+            _check_jeans_wave(c, b, f"particles[{i}]")
 
 
 def _check_singular_isothermal_sphere(c: dict, b: dict, path: str) -> None:
@@ -68,3 +81,15 @@ def _check_singular_isothermal_sphere(c: dict, b: dict, path: str) -> None:
                and math.dist(s["position"], b["centre"]) <= 1e-12 * b["radius"]]
     if len(central) != 1 or abs(central[0]["mass"] - mass) > 1e-9 * mass:
         fail(path, f"needs one sink at its centre of the mass inside r_in, 2 c_s^2 r_in / G = {mass:.12g}")
+
+
+def _check_jeans_wave(c: dict, b: dict, path: str) -> None:
+    """Isothermal, in a box the mesh's gravity holds, with a whole number of waves along x."""
+    ph = c["physics"]
+    if ph["gas"]["eos"] != "isothermal":
+        fail(path, "a Jeans wave is a wave of an isothermal gas: set physics.gas.eos: isothermal")
+    if not all(c["domain"]["periodic"]):
+        fail("domain.periodic", "a Jeans wave fills a box periodic along every axis")
+    waves = (c["domain"]["hi"][0] - c["domain"]["lo"][0]) / b["wavelength"]
+    if abs(waves - round(waves)) > 1e-9 or round(waves) < 1:
+        fail(f"{path}.wavelength", f"the box holds {waves:g} waves along x: it must hold a whole number")

@@ -56,6 +56,13 @@ GAS_BUILDERS_SCHEMA = {
         "centre": Spec("vector", None, "implosion centre (default: the domain's centre)", length="dim",
                        nullable=True),
     }, "uniform cold gas streaming radially inwards everywhere (Noh 1987)"),
+    "jeans_wave": Section({
+        "type": Spec("str"),
+        "rho0": Spec("float", 1.0, "the mean density", check=positive),
+        "amplitude": Spec("float", 1e-3, "A: rho = rho0 (1 - A cos k x), by moving the lattice", check=positive),
+        "wavelength": Spec("float", doc="2 pi / k; the box holds a whole number of them along x", check=positive),
+    }, "isothermal gas at rest filling a periodic box with a density wave along x (Jeans 1902; "
+       "physics.self_gravity solver: mesh)"),
     "sink": Section({
         "type": Spec("str"),
         "mass": Spec("float", doc="its mass", check=positive),
@@ -76,13 +83,20 @@ GAS_PHYSICS = {
                       check=positive),
         "eta": Spec("float", 1.2, "h = eta (m / rho)^(1/d)", check=positive),
         "alpha": Spec("float", 1.0, "artificial viscosity coefficient", check=non_negative),
-        "switch": Spec("str", "balsara", "viscosity switch: balsara (1995) or none", choices=["balsara", "none"]),
+        "switch": Spec("str", "balsara", "viscosity switch: balsara (1995); cullen_dehnen (2010): alpha where the "
+                       "compression grows (shocks), not where it is steady (a smooth collapse), times Balsara's; none",
+                       choices=["balsara", "cullen_dehnen", "none"]),
         "conductivity": Spec("float", 1.0, "artificial conductivity alpha_u (Price 2008)", check=non_negative),
         "h_max_factor": Spec("float", 10.0, "no h grows beyond this many times the largest initial h",
                              check=at_least(1.0)),
     }, "compressible SPH for an ideal gas (physics.scheme: gas)", optional=True),
     "self_gravity": Section({
         "G": Spec("float", 1.0, "the gravitational constant in the case's units", check=positive),
+        "solver": Spec("str", "tree", "tree: Barnes-Hut, softened by the kernel, in open space; mesh: a particle mesh "
+                       "in a box periodic along every axis (del^2 phi = 4 pi G (rho - mean rho): Jeans's swindle)",
+                       choices=["tree", "mesh"]),
+        "mesh_cells": Spec("int", None, "mesh: cells along each axis (default: half the particles across it)",
+                           check=at_least(2), nullable=True),
         "criterion": Spec("str", "geometric", "when a tree node acts whole: geometric (Barnes & Hut: its side l < "
                           "theta r) or relative (GADGET-2: G M l^2 / r^4 <= alpha |a_old|)",
                           choices=["geometric", "relative"]),

@@ -86,6 +86,10 @@ _REGISTRY = [
     Field("alpha", "viscosity_alpha", "f8", SCALAR, "1", "artificial viscosity coefficient (switch)"),
     Field("divv", "velocity_divergence", "f8", SCALAR, "1/s", "velocity divergence"),
     Field("curlv", "velocity_curl", "f8", SCALAR, "1/s", "velocity curl magnitude"),
+    Field("alpha_shock", "viscosity_alpha_shock", "f8", SCALAR, "1", "the shock indicator's alpha before the "
+          "Balsara factor (Cullen & Dehnen 2010): it rises at once in a shock and decays after it"),
+    Field("divv_prev", "velocity_divergence_previous", "f8", SCALAR, "1/s", "div v at the last step: its "
+          "time derivative is the shock indicator"),
     Field("vsig", "signal_velocity", "f8", SCALAR, "m/s", "largest signal velocity among neighbours"),
     Field("vs", "shifting_velocity", "f8", VECTOR, "m/s", "particle shifting velocity, applied at the next drift"),
     Field("body", "body", "i1", SCALAR, "1", "moving body code: 0 none, k the k-th moving wall box (sph_mpi.motion)"),

@@ -99,14 +99,27 @@ class ViscositySwitch(Stage):
     per_row = True
 
     def __init__(self, alpha, switch):
-        self.alpha, self.switch = float(alpha), switch == "balsara"
+        self.alpha, self.switch = float(alpha), switch
+        if switch == "cullen_dehnen":  # its alpha and the last div v are the particle's, carried step to step
+            self.reads = self.reads + ("alpha_shock", "divv_prev")
+            self.writes = self.writes + ("alpha_shock", "divv_prev")
+            self.per_row = False  # it advances a state: owned rows once a step
 
     def describe(self):
-        return f"viscosity_switch: alpha {self.alpha:g}" + (" x Balsara (1995) factor" if self.switch else "")
+        if self.switch == "cullen_dehnen":
+            return (f"viscosity_switch: alpha up to {self.alpha:g} where the compression grows (Cullen & Dehnen "
+                    "2010), x Balsara (1995) factor")
+        return f"viscosity_switch: alpha {self.alpha:g}" + (" x Balsara (1995) factor" if self.switch == "balsara" else "")
 
     def run(self, s):
         st = s.state
-        gas.balsara(st["divv"], st["curlv"], st["cs"], st["h"], st["kind"], s.n, self.alpha, self.switch, st["alpha"])
+        if self.switch == "cullen_dehnen":
+            # once a step: a step's retries (a longer reach for h) stop at density_and_h, before this stage
+            gas.cullen_dehnen(st["divv"], st["divv_prev"], st["curlv"], st["cs"], st["h"], st["kind"], s.n,
+                              self.alpha, s.dt, st["alpha_shock"], st["alpha"])
+            return
+        gas.balsara(st["divv"], st["curlv"], st["cs"], st["h"], st["kind"], s.n, self.alpha, self.switch == "balsara",
+                    st["alpha"])
 
 
 class GasForces(Stage):

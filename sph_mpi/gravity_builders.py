@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from .fields import SINK
-from .lattice import Builder, _lattice, _product, count_kept
+from .lattice import Builder, _counts, _lattice, _product, count_kept
 from .solid_builders import ball_volume
 
 
@@ -173,3 +173,28 @@ class Sink(Builder):
         # a point mass has no gas state: rho and p 0 (the initial state gives it u = 0)
         return {"x": self.x[:n].copy(), "v": self.v[:n].copy(), "rho": np.zeros(n), "p": np.zeros(n),
                 "m": np.full(n, self.m), "h": np.full(n, float(self.h))}
+
+
+class JeansWave(Builder):
+    """Isothermal gas of density rho0 at rest filling a periodic box, with a density wave along x:
+    each lattice point moved by xi = (A / k) sin(k (x - lo)), so that rho = rho0 / (1 + A cos k (x - lo))
+    ~ rho0 (1 - A cos k (x - lo)), k = 2 pi / wavelength. Under self-gravity the wave grows or
+    oscillates by omega^2 = c_s^2 k^2 - 4 pi G rho0 (Jeans 1902)."""
+
+    def __init__(self, spec, dx, physics, domain):
+        self.lo, self.hi = np.array(domain["lo"], float), np.array(domain["hi"], float)
+        self.dx, self.counts = dx, _counts(self.lo, self.hi, dx)
+        self.rho0, self.A = float(spec["rho0"]), float(spec["amplitude"])
+        self.k = 2.0 * math.pi / float(spec["wavelength"])
+        self.c_s = float(physics["gas"]["sound_speed"])
+
+    def size(self):
+        return _product(self.counts)
+
+    def points(self, start, stop):
+        x = _lattice(self.lo, self.counts, self.dx, start, stop)
+        phase = self.k * (x[:, 0] - self.lo[0])
+        x[:, 0] += self.A / self.k * np.sin(phase)
+        rho = self.rho0 / (1.0 + self.A * np.cos(phase))
+        return {"x": x, "v": np.zeros_like(x), "rho": rho, "p": self.c_s ** 2 * rho,
+                "m": np.full(len(x), self.rho0 * self.dx ** 3)}

@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from .fields import FLUID
+from .physics.gravity_mesh import mesh_field
 from .physics.gravity_tree import GravityTree
 from .physics.softening import LOW, Softening, softening_grad_h
 from .stages import Stage
@@ -55,7 +56,12 @@ class SelfGravity(Stage):
     writes = ("a", "agrav", "phi")
     gathers_all = ("x", "m", "h", "id", "kind", "agrav")
 
-    def __init__(self, spec: dict, kernel_name: str):
+    def __init__(self, spec: dict, kernel_name: str, domain=None, dx=None):
+        self.solver = spec["solver"]
+        if self.solver == "mesh":  # the periodic box and its mesh (default: half the particles across each axis)
+            self.lo, self.hi = np.array(domain["lo"], float), np.array(domain["hi"], float)
+            self.cells = ([int(spec["mesh_cells"])] * 3 if spec["mesh_cells"] is not None
+                          else [max(2, int(round((b - a) / (2.0 * dx)))) for a, b in zip(self.lo, self.hi)])
         self.G, self.theta, self.alpha = float(spec["G"]), float(spec["theta"]), float(spec["alpha"])
         self.criterion, self.quadrupole = spec["criterion"], bool(spec["quadrupole"])
         self.leaf_size, self.group_size = int(spec["leaf_size"]), int(spec["group_size"])
@@ -63,6 +69,9 @@ class SelfGravity(Stage):
         self.psi0 = Softening.of(kernel_name).potential[0, -LOW]  # psi(0): phi(0, h) = -psi(0) / h
 
     def describe(self):
+        if self.solver == "mesh":
+            return (f"self-gravity: particle mesh of {' x '.join(map(str, self.cells))} cells in the periodic box, "
+                    f"del^2 phi = 4 pi G (rho - mean rho) (G {self.G:g}); a += agrav")
         opening = (f"relative opening, alpha {self.alpha:g} (geometric, theta {self.theta:g}, before the first field)"
                    if self.criterion == "relative" else f"geometric opening, theta {self.theta:g}")
         return (f"self-gravity: Barnes-Hut tree of every rank's particles, {opening}, "
@@ -70,6 +79,8 @@ class SelfGravity(Stage):
                 f"(G {self.G:g}); a += agrav")
 
     def run(self, s):
+        if self.solver == "mesh":
+            return self._mesh(s)
         st, everyone, n = s.state, s.everyone, s.n
         gas = everyone["kind"] == FLUID  # the tree holds the gas; sinks pull by direct summation (sph_mpi.sinks)
         every = everyone if gas.all() else {f: a[gas] for f, a in everyone.items()}
@@ -85,6 +96,18 @@ class SelfGravity(Stage):
                               rows=rows)
         st["agrav"][mine] = acc
         st["phi"][mine] = phi - self.G * st["m"][mine] * self.psi0 / st["h"][mine]
+        st["a"][mine] += acc
+
+    def _mesh(self, s):
+        """The mesh's field at this rank's gas, every rank's gas assigned in id order."""
+        st, everyone, n = s.state, s.everyone, s.n
+        order = np.argsort(everyone["id"], kind="stable")
+        order = order[everyone["kind"][order] == FLUID]
+        mine = np.flatnonzero(st["kind"][:n] == FLUID)
+        acc, phi = mesh_field(everyone["x"][order], everyone["m"][order], self.lo, self.hi, self.cells, self.G,
+                              at=st["x"][mine])
+        st["agrav"][mine] = acc
+        st["phi"][mine] = phi
         st["a"][mine] += acc
 
 

@@ -168,11 +168,12 @@ def build_gas_scheme(case: dict) -> Scheme:
     dx = case["length"] / case["resolution"]
     kernel = get_kernel(ph["kernel"], dim)
     gravity, sinks = ph.get("self_gravity"), ph.get("sinks")
+    tree = gravity is not None and gravity["solver"] == "tree"  # the kernel-softened tree (a mesh has no grad-h term)
     adiabatic = g["eos"] == "adiabatic"
     eos = IdealGas(g["gamma"]) if adiabatic else BarotropicGas(g["gamma"], g["sound_speed"], g["rho_crit"])
     # a barotropic gas has no u of its own to conduct
     stages = [DensityAndSmoothingLength(kernel, g["eta"]), eos, ViscositySwitch(g["alpha"], g["switch"]),
-              GasForces(kernel, g["conductivity"] if adiabatic else 0.0, gravity is not None)]
+              GasForces(kernel, g["conductivity"] if adiabatic else 0.0, tree)]
     fields = ["id", "kind", "x", "v", "m", "u", "h", "rho", "p", "cs", "omega", "divv", "curlv", "alpha",
               "a", "du", "vsig", "vp", "up"]
     # vp and up are formed before the exchange point and read after it: they travel with the particles
@@ -180,12 +181,16 @@ def build_gas_scheme(case: dict) -> Scheme:
     if gravity is not None:  # the softening's grad-h term at the new h; the tree after the forces, which set a
         from .gravity_stages import Relaxation, SelfGravity, SofteningGradH
 
-        stages.insert(1, SofteningGradH(gravity["G"], ph["kernel"]))
-        stages.append(SelfGravity(gravity, ph["kernel"]))
+        if tree:
+            stages.insert(1, SofteningGradH(gravity["G"], ph["kernel"]))
+        stages.append(SelfGravity(gravity, ph["kernel"], case["domain"], dx))
         if gravity["relax_until"] > 0.0:
             stages.append(Relaxation(gravity["relax_until"], gravity["relax_timescale"]))
-        fields += ["agrav", "phi", "gz"]
+        fields += ["agrav", "phi"] + (["gz"] if tree else [])
         conserved += ["agrav", "phi"]  # the relative criterion's last field; the budget after a restart
+    if g["switch"] == "cullen_dehnen":
+        fields += ["alpha_shock", "divv_prev"]
+        conserved += ["alpha_shock", "divv_prev"]
     if sinks is not None:
         from .sink_stages import Sinks
 

@@ -75,6 +75,7 @@ PLANS = {
     "evrard_3d": _plan((8, 10, 12), (10, 16, 24)),  # 268 .. 7.2k particles
     "polytrope_3d": _plan((8, 10, 12), (10, 16, 24)),
     "shu_collapse_3d": _plan((12, 16, 20), (16, 24, 32)),  # 900 .. 17k particles
+    "jeans_3d": _plan((24, 32, 40), (32, 48, 64)),  # below 21 the kernel reaches across the box
 }
 
 

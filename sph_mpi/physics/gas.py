@@ -182,6 +182,43 @@ def barotropic_gas(rho, kind, n, gamma, c_iso, rho_crit, p, cs, u):
         u[i] = p[i] / ((gamma - 1.0) * rho[i])
 
 
+CD_DECAY = 0.1  # alpha decays behind a shock over h / (CD_DECAY c): a few smoothing lengths (Cullen & Dehnen 2010)
+
+
+@njit(cache=True, parallel=True)
+def cullen_dehnen(divv, divv_prev, curlv, cs, h, kind, n, alpha_max, dt, alpha_shock, out):
+    """A shock indicator for the viscosity (Cullen & Dehnen 2010, MNRAS 408, 669, in the form of
+    SPHENIX: Borrow et al. 2022, MNRAS 511, 2367). Compression alone is no shock: a collapse
+    converges smoothly everywhere, and a viscosity that acts there resists the infall. A shock is
+    where the compression grows fast. With the growth of -div v along the particle's path since the
+    last step,
+
+        S_i = max(-(div v_i - div v_i,prev) / dt, 0)   where div v_i < 0, else 0,
+        alpha_loc = alpha_max h^2 S / (h^2 S + c^2),
+
+    alpha_shock rises to alpha_loc at once and otherwise decays to it over tau = h / (0.1 c):
+    alpha_shock <- alpha_loc + (alpha_shock - alpha_loc) exp(-dt / tau). The viscosity's alpha is
+    alpha_shock times the Balsara factor (:func:`balsara`), which keeps it out of shear. dt = 0 (the
+    evaluation at the start) leaves alpha_shock as it is; div v_prev becomes div v."""
+    for i in prange(n):
+        if kind[i] != FLUID:
+            continue
+        s = 0.0
+        if dt > 0.0 and divv[i] < 0.0:
+            s = max(-(divv[i] - divv_prev[i]) / dt, 0.0)
+        h2s = h[i] * h[i] * s
+        loc = alpha_max * h2s / (h2s + cs[i] * cs[i]) if h2s > 0.0 else 0.0
+        a = alpha_shock[i]
+        if loc >= a:
+            a = loc
+        elif cs[i] > 0.0:
+            a = loc + (a - loc) * np.exp(-dt * CD_DECAY * cs[i] / h[i])
+        alpha_shock[i] = a
+        divv_prev[i] = divv[i]
+        d = abs(divv[i])
+        out[i] = a * d / (d + curlv[i] + 1e-4 * cs[i] / h[i] + 1e-300)
+
+
 @njit(cache=True, parallel=True)
 def balsara(divv, curlv, cs, h, kind, n, alpha, switch, out):
     """alpha_i = alpha f_i, f_i = |div v| / (|div v| + |curl v| + 1e-4 c / h) (or alpha: no switch)."""

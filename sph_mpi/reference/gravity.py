@@ -17,6 +17,11 @@ equilibrium must stay as it is (:func:`polytrope`).
 Shu's (1977, ApJ 214, 488) singular isothermal sphere, rho = c_s^2 / (2 pi G r^2), collapses from
 the inside out: an expansion wave runs out at c_s, the gas inside it falls in, and the mass at the
 centre grows at the constant rate m_0 c_s^3 / G with m_0 = 0.975 (his Table 2) (:func:`shu`).
+
+Jeans's (1902) dispersion relation for a wave exp(i (k x - omega t)) in a uniform isothermal gas
+with self-gravity, omega^2 = c_s^2 k^2 - 4 pi G rho0: a wave longer than the Jeans length
+2 pi c_s / sqrt(4 pi G rho0) grows, from rest as cosh(gamma t) with gamma^2 = -omega^2; a shorter
+one oscillates as cos(omega t) (:func:`jeans`).
 """
 
 from __future__ import annotations
@@ -150,3 +155,48 @@ def shu(case, run_dir) -> dict:
     exact = SHU_M0 * c_s ** 3 / G
     return {"error_accretion_rate": rate / exact - 1.0, "accretion_rate": rate, "exact_accretion_rate": exact,
             "window": [lo, hi], "sink_mass_end": float(mass[-1]), "time": float(t[-1])}
+
+
+def jeans_amplitude(snapshot, k: float, lo: float) -> float:
+    """The wave's amplitude A of rho = rho0 (1 - A cos k (x - lo)) from the particles:
+    A = -2 sum m cos k (x - lo) / sum m (the mode's Fourier coefficient of the mass)."""
+    f = snapshot.fields
+    gas = f["kind"] == 0
+    m, x = f["mass"][gas], f["position"][gas, 0]
+    return float(-2.0 * (m * np.cos(k * (x - lo))).sum() / m.sum())
+
+
+def _best_rate(t, amp, shape):
+    """The rate r with amp ~ amp[0] shape(r t) in least squares, by golden-section search on a
+    bracket found by scanning (the residual is smooth and one-humped near the answer)."""
+    def residual(r):
+        return float(((amp - amp[0] * shape(r * t)) ** 2).sum())
+    rates = np.linspace(1e-3, 50.0 / max(t[-1], 1e-12), 2001)
+    r0 = rates[int(np.argmin([residual(r) for r in rates]))]
+    a, b = max(r0 - (rates[1] - rates[0]), 0.0), r0 + (rates[1] - rates[0])
+    g = (np.sqrt(5.0) - 1.0) / 2.0
+    for _ in range(80):
+        c, d = b - g * (b - a), a + g * (b - a)
+        a, b = (a, d) if residual(c) < residual(d) else (c, b)
+    return 0.5 * (a + b)
+
+
+def jeans(case, run_dir) -> dict:
+    """A Jeans wave's growth (or oscillation) rate from the snapshots' mode amplitude against the
+    dispersion relation: the least-squares fit of A(t) = A(0) cosh(gamma t) (unstable) or
+    A(0) cos(omega t) (stable) over every snapshot, against sqrt(|c_s^2 k^2 - 4 pi G rho0|)."""
+    b = next(b for b in case["particles"] if b["type"] == "jeans_wave")
+    c_s, G = case["physics"]["gas"]["sound_speed"], case["physics"]["self_gravity"]["G"]
+    k = 2.0 * np.pi / b["wavelength"]
+    lo = case["domain"]["lo"][0]
+    series = [(s.time, jeans_amplitude(s, k, lo)) for s in
+              (read_snapshot(f, fields=["kind", "mass", "position"]) for f in snapshots(run_dir))]
+    if len(series) < 3:
+        raise ValueError(f"{run_dir}: a rate needs at least 3 snapshots, not {len(series)}")
+    t, amp = (np.array(c) for c in zip(*series))
+    omega2 = c_s ** 2 * k ** 2 - 4.0 * np.pi * G * b["rho0"]
+    exact = float(np.sqrt(abs(omega2)))
+    rate = _best_rate(t, amp, np.cosh if omega2 < 0 else np.cos)
+    return {"error_rate": rate / exact - 1.0, "rate": rate, "exact_rate": exact,
+            "unstable": bool(omega2 < 0), "amplitude_start": float(amp[0]), "amplitude_end": float(amp[-1]),
+            "time": float(t[-1])}

@@ -86,6 +86,8 @@ RESTARTED = {
                      "--set", "output.every=null", "--set", "output.every_steps=20"],
     # a sink made in the restarted part (about step 30) from the gas that the checkpoint holds
     "sinks": [*SINK_CASE, "--set", "output.every=null", "--set", "output.every_steps=20"],
+    # the shock indicator's alpha and the last div v travel; the mesh's gravity from the restored rows
+    "jeans": ["jeans_3d", "--set", "resolution=24", "--set", "output.every=null", "--set", "output.every_steps=20"],
 }
 
 
@@ -114,7 +116,8 @@ def test_restart_on_another_rank_count_is_bitwise(tmp_path, name):
                              "predicted_internal_energy"},
              "hyperelastic": {"initial_position", "reference_neighbours", "deformation_gradient"},
              "solid_wall": {"wall_contact_energy"},
-             "self_gravity": {"gravitational_acceleration", "gravitational_potential"}, "sinks": {"sink_spin"}}
+             "self_gravity": {"gravitational_acceleration", "gravitational_potential"}, "sinks": {"sink_spin"},
+             "jeans": {"viscosity_alpha_shock", "velocity_divergence_previous"}}
     assert extra.get(name, set()) <= set(fa), sorted(fa)  # the new physics' fields are in the checkpoint
     if name == "blood":
         assert {"viscosity", "shear_rate"} <= set(sa) and np.ptp(sa["viscosity"][sa["kind"] == 0]) > 0

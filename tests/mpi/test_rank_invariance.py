@@ -76,8 +76,10 @@ CASES = {
                               "--set", "physics.self_gravity.criterion=relative"],
     # an isothermal collapse that makes a sink (about step 30) and feeds it: rows removed, a kind changed
     "sinks": SINK_CASE,
-    # Shu's sphere: a sink from the start, accreting every few steps
+    # Shu's sphere: a sink from the start, accreting every few steps; Cullen & Dehnen's switch
     "shu": ["shu_collapse_3d", "--set", "resolution=12"],
+    # a Jeans wave: the particle mesh's assignment in id order, in a periodic box
+    "jeans": ["jeans_3d", "--set", "resolution=24"],
     # a piston moved by its prescribed motion: moving dummy particles migrate, wall model with a_w
     "moving_walls": ["wave_maker_2d", "--set", "resolution=8", "--set", "output.start=0",
                      "--set", "particles.2.motion.period=0.2", "--set", "particles.2.motion.ramp=0"],

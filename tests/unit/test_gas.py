@@ -99,3 +99,21 @@ def test_balsara_switch_turns_viscosity_off_in_pure_shear():
     out = np.zeros(3)
     gas.balsara(divv, curlv, np.ones(3), np.ones(3), np.zeros(3, np.int8), 3, 1.0, True, out)
     assert out[0] < 1e-3 and abs(out[1] - 1.0) < 1e-3 and abs(out[2] - 0.5) < 1e-3
+
+
+def test_the_shock_indicator_rises_in_a_growing_compression_and_decays_after():
+    """Cullen & Dehnen's alpha: alpha_max where -div v grows fast against c / h, nothing where the
+    compression holds steady, a decay over h / (0.1 c) once the shock has passed."""
+    n = 3
+    kind, cs, h, curl = np.zeros(n, np.int8), np.ones(n), np.full(n, 0.01), np.zeros(n)
+    divv = np.array([-100.0, -5.0, 1.0])
+    prev = np.array([0.0, -5.0, 1.0])     # a shock arriving; a steady infall; an expansion
+    a_shock, alpha = np.array([0.0, 0.0, 0.8]), np.zeros(n)
+    gas.cullen_dehnen(divv, prev, curl, cs, h, kind, n, 1.0, 1e-3, a_shock, alpha)
+    assert a_shock[0] > 0.9 and alpha[0] == pytest.approx(a_shock[0] * 100 / (100 + 1e-2), rel=1e-12)
+    assert a_shock[1] == 0.0 and alpha[1] == 0.0
+    assert a_shock[2] == pytest.approx(0.8 * np.exp(-1e-3 * 0.1 / 0.01), rel=1e-12)
+    assert np.array_equal(prev, divv)  # the next step's derivative starts here
+    before = a_shock.copy()
+    gas.cullen_dehnen(divv, prev, curl, cs, h, kind, n, 1.0, 0.0, a_shock, alpha)  # dt = 0: the evaluation at the start
+    assert np.array_equal(a_shock, before)

@@ -181,3 +181,39 @@ def test_self_gravity_cases_are_refused_where_they_cannot_run(sets, message):
         assert message in str(err.value)
     with pytest.raises(CaseError, match="applies to physics.scheme: gas"):
         load_case("dam_break_2d", ["physics.self_gravity={}"])
+
+
+def test_the_mesh_field_of_a_wave_is_poissons_and_keeps_momentum():
+    """A lattice moved into a density wave rho = rho0 (1 - A cos k x): the mesh's field is
+    4 pi G rho0 A sin(k x) / k (exact for a mode the mesh holds, its window divided out), and the
+    forces sum to zero."""
+    from sph_mpi.physics.gravity_mesh import mesh_field
+
+    n, A, k, G = 32, 1e-2, 2 * np.pi, 1.5
+    g = (np.arange(n) + 0.5) / n
+    x = np.stack(np.meshgrid(g, g[:8], g[:8], indexing="ij"), -1).reshape(-1, 3)  # the box 1 x 1/4 x 1/4
+    x[:, 0] += A / k * np.sin(k * x[:, 0])
+    hi = [1.0, 8 / n, 8 / n]
+    m = np.full(len(x), 1.0 * (1.0 / n) ** 3)
+    acc, phi = mesh_field(x, m, [0, 0, 0], hi, [16, 4, 4], G)
+    exact = 4 * np.pi * G * A * np.sin(k * x[:, 0]) / k
+    assert np.abs(acc[:, 0] - exact).max() < 5e-3 * np.abs(exact).max()
+    assert np.abs(acc[:, 1:]).max() < 1e-12 * np.abs(exact).max()
+    assert abs((m[:, None] * acc).sum(axis=0)).max() < 1e-12 * (m * np.abs(exact)).sum()
+    assert np.abs(phi - 4 * np.pi * G * A * np.cos(k * x[:, 0]) / k ** 2).max() < 5e-3 * 4 * np.pi * G * A / k ** 2
+    with pytest.raises(ValueError, match="at least 2 cells"):
+        mesh_field(x, m, [0, 0, 0], hi, [16, 1, 4], G)
+
+
+@pytest.mark.parametrize("case, sets, message", [
+    ("evrard_3d", ["domain.periodic=[true,true,true]"], "in a periodic box use solver: mesh"),
+    ("jeans_3d", ["domain.periodic=[true,false,true]"], "make every axis of domain.periodic true"),
+    ("jeans_3d", ["physics.self_gravity.solver=tree"], "in a periodic box use solver: mesh"),
+    ("jeans_3d", ["particles.0.wavelength=0.3"], "must hold a whole number"),
+    ("jeans_3d", ["physics.gas.eos=adiabatic", "physics.gas.sound_speed=null"], "isothermal"),
+    ("evrard_3d", ["physics.self_gravity.mesh_cells=8"], "applies to solver: mesh"),
+    ("shu_collapse_3d", ["physics.self_gravity.solver=mesh"], "make every axis"),
+])
+def test_gravity_solvers_are_refused_where_their_space_is_not_the_boxs(case, sets, message):
+    with pytest.raises(CaseError, match=message):
+        load_case(case, sets)

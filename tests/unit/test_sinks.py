@@ -186,3 +186,4 @@ def test_accretion_and_creation_conserve_and_do_not_depend_on_the_ranks():
 def test_sink_cases_are_refused_with_a_reason(sets, message):
     with pytest.raises(CaseError, match=message):
         load_case("shu_collapse_3d", sets)
+
