@@ -19,7 +19,7 @@ import numpy as np
 from .fields import WALL
 from .lattice import LATTICE_CHUNK, Builder, _centres_within, _counts, _lattice, _product
 from .materials import material_table
-from .gravity_builders import EvrardSphere, JeansWave, PolytropeSphere, SingularIsothermalSphere, Sink
+from .gravity_builders import SPHERES, JeansWave, Sink
 from .solid_builders import CantileverPlate, SolidBall, SolidBlock, SolidCylinder
 
 
@@ -216,9 +216,8 @@ def make_builders(case: dict) -> list[Builder]:
             out.append(Sedov(spec, dx, physics, case["domain"]))
         elif t == "noh":
             out.append(Noh(spec, dx, physics, case["domain"]))
-        elif t in ("evrard_sphere", "polytrope_sphere", "singular_isothermal_sphere"):
-            out.append({"evrard_sphere": EvrardSphere, "polytrope_sphere": PolytropeSphere,
-                        "singular_isothermal_sphere": SingularIsothermalSphere}[t](spec, dx, physics))
+        elif t in SPHERES:
+            out.append(SPHERES[t](spec, dx, physics))
         elif t == "sink":
             out.append(Sink(spec, physics))
         elif t == "jeans_wave":

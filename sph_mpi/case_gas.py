@@ -8,7 +8,7 @@ import math
 from .errors import fail
 
 GAS_BUILDERS = ("shock_tube", "sedov", "noh", "evrard_sphere", "polytrope_sphere", "singular_isothermal_sphere",
-                "sink", "jeans_wave")
+                "sink", "jeans_wave", "rotating_cloud")
 
 
 def check_gas(c: dict) -> None:
@@ -67,6 +67,8 @@ def check_gas(c: dict) -> None:
             _check_singular_isothermal_sphere(c, b, f"particles[{i}]")
         if b["type"] == "jeans_wave":
             _check_jeans_wave(c, b, f"particles[{i}]")
+        if b["type"] == "rotating_cloud" and (ph["gas"]["eos"] == "adiabatic" or gravity is None):
+            fail(f"particles[{i}]", "a rotating cloud is isothermal or barotropic gas under physics.self_gravity")
 
 
 def _check_singular_isothermal_sphere(c: dict, b: dict, path: str) -> None:

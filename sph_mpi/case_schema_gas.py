@@ -56,6 +56,17 @@ GAS_BUILDERS_SCHEMA = {
         "centre": Spec("vector", None, "implosion centre (default: the domain's centre)", length="dim",
                        nullable=True),
     }, "uniform cold gas streaming radially inwards everywhere (Noh 1987)"),
+    "rotating_cloud": Section({
+        "type": Spec("str"),
+        "mass": Spec("float", 1.0, "M, the cloud's mass", check=positive),
+        "radius": Spec("float", 1.0, "R, its radius; the case's length is its diameter 2 R", check=positive),
+        "omega": Spec("float", 0.0, "its angular speed about z (solid rotation)"),
+        "perturbation": Spec("float", 0.1, "A: rho = rho0 (1 + A cos(m phi))",
+                             check=lambda v: None if 0 <= v <= 0.5 else "must be in [0, 0.5]"),
+        "mode": Spec("int", 2, "m, the perturbation's azimuthal mode", check=at_least(1)),
+        "centre": Spec("vector", doc="its centre", length="dim"),
+    }, "a uniform cloud in solid rotation with an azimuthal density perturbation (Boss & Bodenheimer 1979; "
+       "isothermal or barotropic, physics.self_gravity)"),
     "jeans_wave": Section({
         "type": Spec("str"),
         "rho0": Spec("float", 1.0, "the mean density", check=positive),

@@ -198,3 +198,45 @@ class JeansWave(Builder):
         rho = self.rho0 / (1.0 + self.A * np.cos(phase))
         return {"x": x, "v": np.zeros_like(x), "rho": rho, "p": self.c_s ** 2 * rho,
                 "m": np.full(len(x), self.rho0 * self.dx ** 3)}
+
+
+class RotatingCloud(StretchedSphere):
+    """A uniform cloud of mass M and radius R in solid rotation Omega about z, with an azimuthal
+    density perturbation rho = rho0 (1 + A cos(m phi)) (Boss & Bodenheimer 1979): each lattice
+    point keeps its r and z and moves in phi to where the perturbed cloud holds the same fraction of
+    the mass, phi + (A / m) sin(m phi) = phi_0 (a fixed point, 40 sweeps to round-off for A <= 1/2).
+    Isothermal (or barotropic, below rho_crit) at physics.gas.sound_speed."""
+
+    def __init__(self, spec, dx, physics):
+        super().__init__(spec, dx, physics)
+        self.omega, self.A, self.m = float(spec["omega"]), float(spec["perturbation"]), int(spec["mode"])
+        self.rho0 = 3.0 * self.M / (4.0 * math.pi * self.R ** 3)
+        self.c_s = float(physics["gas"]["sound_speed"])
+
+    def radius_of(self, f):
+        return self.R * np.cbrt(f)  # uniform: the lattice's own radii
+
+    def density(self, r):
+        return np.full(len(r), self.rho0)
+
+    def internal_energy(self, rho):
+        return self.c_s ** 2 / (self.gamma - 1.0) * np.ones(len(rho))
+
+    def points(self, start, stop):
+        pts = super().points(start, stop)
+        d = pts["x"] - self.centre
+        rc, phi0 = np.hypot(d[:, 0], d[:, 1]), np.arctan2(d[:, 1], d[:, 0])
+        phi = phi0.copy()
+        for _ in range(40):
+            phi = phi0 - self.A / self.m * np.sin(self.m * phi)
+        d[:, 0], d[:, 1] = rc * np.cos(phi), rc * np.sin(phi)
+        pts["x"] = self.centre + d
+        pts["v"] = self.omega * np.stack([-d[:, 1], d[:, 0], np.zeros(len(d))], axis=1)
+        pts["rho"] = self.rho0 * (1.0 + self.A * np.cos(self.m * phi))
+        pts["p"] = self.c_s ** 2 * pts["rho"]
+        return pts
+
+
+# the self-gravitating spheres by builder type
+SPHERES = {"evrard_sphere": EvrardSphere, "polytrope_sphere": PolytropeSphere,
+           "singular_isothermal_sphere": SingularIsothermalSphere, "rotating_cloud": RotatingCloud}

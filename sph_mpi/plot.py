@@ -4,7 +4,11 @@
 Particles are drawn as dots coloured by a field (its magnitude for a vector field), with the
 time in the title and a colour bar; wall particles are grey. A 3D snapshot is shown as the
 slab of particles within one particle spacing of the middle plane (``--slice z``), or as a
-projection of every particle onto that plane (``--slice none``).
+projection of every particle onto that plane (``--slice none``). ``--column`` draws a 3D
+snapshot's column density instead: each gas particle's mass spread over the plane normal to the
+slice axis by the 2D kernel of its own h (so a dense clump is as sharp as the run resolved it),
+on a log scale, with sinks (kind 4) as white circles sized by their mass; ``--extent L`` frames
+the square [-L, L]^2 about the centre of mass.
 """
 
 from __future__ import annotations
@@ -82,6 +86,82 @@ def plot_snapshot(path: str, field: str = "pressure", out: str | None = None, sl
     return out
 
 
+def column_density(x, m, h, lo, pixel, bins, code, sigma):
+    """sum_j m_j W_2D(X - x_j, h_j) on the pixel centres lo + (i + 1/2) pixel of a bins x bins grid
+    (a particle smaller than a pixel puts its mass in the pixel it falls in)."""
+    from numba import njit
+
+    from .kernels import shape
+
+    @njit  # compiled once a call (a picture a process): plot imports no numba until it draws one
+    def splat(x, m, h, lo, pixel, bins, code, sigma, out):
+        for p in range(x.shape[0]):
+            r = 2.0 * h[p]  # the cubic spline's support
+            if r < pixel:
+                i, j = int((x[p, 0] - lo[0]) / pixel), int((x[p, 1] - lo[1]) / pixel)
+                if 0 <= i < bins and 0 <= j < bins:
+                    out[i, j] += m[p] / (pixel * pixel)
+                continue
+            i0, i1 = max(int((x[p, 0] - r - lo[0]) / pixel), 0), min(int((x[p, 0] + r - lo[0]) / pixel) + 1, bins)
+            j0, j1 = max(int((x[p, 1] - r - lo[1]) / pixel), 0), min(int((x[p, 1] + r - lo[1]) / pixel) + 1, bins)
+            for i in range(i0, i1):
+                for j in range(j0, j1):
+                    dx = lo[0] + (i + 0.5) * pixel - x[p, 0]
+                    dy = lo[1] + (j + 0.5) * pixel - x[p, 1]
+                    q = np.sqrt(dx * dx + dy * dy) / h[p]
+                    out[i, j] += m[p] * sigma / (h[p] * h[p]) * shape(code, 2, q)
+
+    out = np.zeros((bins, bins))
+    splat(np.ascontiguousarray(x), m, h, np.asarray(lo, float), float(pixel), int(bins), code, sigma, out)
+    return out
+
+
+def plot_column_density(path: str, out: str | None = None, axis: str = "z", extent: float | None = None,
+                        bins: int = 256) -> str:
+    """A 3D snapshot's column density (the module docstring's ``--column``); returns the file written."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import LogNorm
+
+    from .io import read_snapshot
+
+    from .kernels import get_kernel
+
+    s = read_snapshot(path, fields=["position", "mass", "kind", "smoothing_length"])
+    if s.dim != 3:
+        raise KeyError(f"{path} is {s.dim}D: a column density is a 3D snapshot's")
+    x, m, kind = s.fields["position"], s.fields["mass"], s.fields["kind"]
+    ax = "xyz".index(axis if axis != "none" else "z")
+    plane = [d for d in range(3) if d != ax]
+    centre = (m[:, None] * x).sum(axis=0) / m.sum()
+    L = extent or float(np.abs(x[kind == 0] - centre).max())
+    edges = [np.linspace(centre[d] - L, centre[d] + L, bins + 1) for d in plane]
+    gas = kind == 0
+    k2 = get_kernel("cubic_spline", 2)
+    sigma = column_density(x[gas][:, plane], m[gas], s.fields["smoothing_length"][gas],
+                           [edges[0][0], edges[1][0]], 2.0 * L / bins, bins, k2.code, k2.sigma)
+    fig, axis_ = plt.subplots(figsize=(7, 6))
+    floor = sigma[sigma > 0].min() if np.any(sigma > 0) else 1.0
+    im = axis_.imshow(np.maximum(sigma, floor).T, origin="lower", cmap="inferno", norm=LogNorm(),
+                      extent=[edges[0][0], edges[0][-1], edges[1][0], edges[1][-1]])
+    fig.colorbar(im, ax=axis_, label="column density (kg/m^2)")
+    sink = kind == 4
+    if sink.any():
+        axis_.scatter(x[sink, plane[0]], x[sink, plane[1]], s=30 + 300 * m[sink] / m.sum(), facecolors="none",
+                      edgecolors="white", linewidths=1.2)
+    names = "xyz"
+    axis_.set_xlabel(f"{names[plane[0]]} (m)")
+    axis_.set_ylabel(f"{names[plane[1]]} (m)")
+    name = s.attrs.get("case", "").split("\n")[0].replace("name: ", "")
+    axis_.set_title(f"{name}  t = {s.time:.4g} s  {int(sink.sum())} sink(s)")
+    out = out or os.path.splitext(path)[0] + "_column.png"
+    fig.savefig(out, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    return out
+
+
 def read_probes(path) -> tuple[list[str], np.ndarray]:
     """probes.csv: its column headers and values (rows: samples; column 0 the time)."""
     with open(path, encoding="ascii") as f:
@@ -130,12 +210,17 @@ def plot_main(argv) -> int:
     p.add_argument("--out", help="PNG file to write (default: next to the snapshot)")
     p.add_argument("--slice", default="z", choices=["x", "y", "z", "none"],
                    help="3D: the axis normal to the middle slab shown, or none for a projection")
+    p.add_argument("--column", action="store_true",
+                   help="3D: the column density along the slice axis (log scale; sinks as circles)")
+    p.add_argument("--extent", type=float, help="--column: frame the square [-L, L]^2 about the centre of mass")
     p.add_argument("--probes", nargs="*", metavar="NAME",
                    help="draw probes.csv instead, every probe or the ones named, against time")
     args = p.parse_args(argv)
     try:
         if args.probes is not None:
             out = plot_probes(args.output_dir, args.probes, args.out)
+        elif args.column:
+            out = plot_column_density(_snapshot_path(args.output_dir, args.step), args.out, args.slice, args.extent)
         else:
             path = _snapshot_path(args.output_dir, args.step)
             out = plot_snapshot(path, args.field, args.out, args.slice)

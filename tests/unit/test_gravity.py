@@ -217,3 +217,24 @@ def test_the_mesh_field_of_a_wave_is_poissons_and_keeps_momentum():
 def test_gravity_solvers_are_refused_where_their_space_is_not_the_boxs(case, sets, message):
     with pytest.raises(CaseError, match=message):
         load_case(case, sets)
+
+
+def test_the_rotating_cloud_has_boss_and_bodenheimers_energies_and_mode():
+    """The bundled cloud: thermal and rotational energy 0.26 and 0.16 of the uniform sphere's
+    3/5 G M^2 / R, and a cos(2 phi) density mode of amplitude 0.1 in its equal masses."""
+    from sph_mpi.builders import make_builders
+
+    case = load_case("boss_bodenheimer_3d", ["resolution=20"])
+    b = make_builders(case)[0]
+    p = b.points(0, b.size())
+    x, v, m = p["x"], p["v"], p["m"]
+    assert m.sum() == pytest.approx(1.0, rel=1e-12) and np.ptp(m) == 0.0
+    e_th = (m * p["p"] / ((5 / 3 - 1) * p["rho"])).sum()  # u = c_s^2 / (gamma - 1): 1.5 c_s^2
+    assert e_th / 0.6 == pytest.approx(0.26, rel=1e-3)
+    assert 0.5 * (m * (v * v).sum(axis=1)).sum() / 0.6 == pytest.approx(0.16, rel=0.02)  # the lattice's I
+    phi = np.arctan2(x[:, 1], x[:, 0])
+    assert 2 * np.mean(np.cos(2 * phi)) == pytest.approx(0.1, rel=0.03)
+    still = make_builders(load_case("boss_bodenheimer_3d", ["resolution=20", "particles.0.perturbation=0"]))[0]
+    x0 = still.points(0, still.size())["x"]  # the perturbation moves points in phi alone
+    assert np.allclose(np.linalg.norm(x[:, :2], axis=1), np.linalg.norm(x0[:, :2], axis=1), rtol=0, atol=1e-12)
+    assert np.array_equal(x[:, 2], x0[:, 2])
