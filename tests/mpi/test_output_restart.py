@@ -270,6 +270,28 @@ def test_plot_draws_2d_and_3d_snapshots(tmp_path):
     assert r.returncode == 2 and "has no field 'temperature'" in r.stderr
 
 
+def test_a_column_density_keeps_the_mass_and_draws_the_sinks(tmp_path):
+    """The kernel-spread column density integrates to the mass in the frame; --column draws it."""
+    from sph_mpi.kernels import get_kernel
+    from sph_mpi.plot import column_density
+
+    rng = np.random.default_rng(5)
+    x, m, h = rng.uniform(0.3, 0.7, (400, 2)), rng.uniform(1, 2, 400), rng.uniform(0.002, 0.05, 400)
+    k = get_kernel("cubic_spline", 2)
+    sigma = column_density(x, m, h, [0.0, 0.0], 1.0 / 200, 200, k.code, k.sigma)
+    assert sigma.sum() / 200 ** 2 == pytest.approx(m.sum(), rel=5e-3)  # pixel sums of a smooth kernel
+    out = tmp_path / "sinks"
+    run_cli(1, *SINK_CASE, "--steps", "35", "--output", out, "-q")
+    png = tmp_path / "column.png"
+    r = subprocess.run([sys.executable, "-m", "sph_mpi", "plot", str(out), "--column", "--extent", "0.5", "--out",
+                        str(png)], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 5000
+    r = subprocess.run([sys.executable, "-m", "sph_mpi", "plot", str(out).replace("sinks", "none"), "--column"],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 2
+
+
 def test_output_fields_select_what_is_written(tmp_path):
     out = tmp_path / "run"
     run_cli(1, "dam_break_2d", *SMALL, "--steps", "2", "--set", "output.fields=[position, pressure]",
