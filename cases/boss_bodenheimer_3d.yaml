@@ -3,9 +3,10 @@ description: >
   Boss & Bodenheimer's (1979) rotating cloud, in the form of Bate & Burkert (1997): a uniform
   sphere (G = M = R = 1; physically 1 solar mass within 5e16 cm, 3.82e-18 g/cm^3) in solid rotation
   about z with an m = 2 density perturbation of 10 %, thermal and rotational energies 0.26 and 0.16
-  of the gravitational (c_s = 0.3225, Omega = 0.6928), the free-fall time 1.11. It collapses to a
-  bar that fragments into a binary. The gas is isothermal until rho_crit = 625 (1e-14 g/cm^3) and
-  stiffens above it (gamma 5/3); sinks of radius 0.01 (33 AU) form above 6250. The showcase:
+  of the gravitational (c_s = 0.3225, Omega = 0.6928), the free-fall time 1.11. Bate & Burkert
+  find it collapses to a bar that fragments into a binary once the Jeans mass is resolved (about
+  3e4 particles and more: resolution 40 and up). The gas is isothermal until rho_crit = 625
+  (1e-14 g/cm^3) and stiffens above it (gamma 5/3); sinks of radius 0.01 (33 AU) form above 6250. The showcase:
   `sph-mpi plot OUTPUT --column --extent 0.15` draws the column density and the sinks.
 dim: 3
 length: 2.0          # the cloud's diameter
