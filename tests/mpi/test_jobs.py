@@ -117,8 +117,9 @@ def test_a_bad_case_fails_the_job_within_a_minute_with_the_case_error_in_its_out
     assert time.monotonic() - t0 < 60
     assert info["JobState"] == "FAILED" and info["ExitCode"] == "2:0", info
     errors = [ln for ln in log.splitlines() if ln.startswith("sph-mpi:")]
-    assert errors == ["sph-mpi: case error: no case file or bundled case named 'no_such_case' (bundled: "
-                      + errors[0].split("(bundled: ")[1]], log  # one line, from rank 0 only
+    # one line, from rank 0 only; it ends with the closest bundled name, or the list of them
+    assert len(errors) == 1, log
+    assert errors[0].startswith("sph-mpi: case error: no case file or bundled case named 'no_such_case' ("), log
 
 
 def test_scaling_sbatch_collects_every_summary(tmp_path):
