@@ -7,6 +7,10 @@ from __future__ import annotations
 
 from .schema_types import Section, Spec, at_least, non_negative, positive
 
+# the self-gravitating spheres' radius and centre
+SPHERE_RADIUS = Spec("float", 1.0, "R, its radius; the case's length is its diameter 2 R", check=positive)
+SPHERE_CENTRE = Spec("vector", doc="its centre", length="dim")
+
 GAS_BUILDERS_SCHEMA = {
     "shock_tube": Section({
         "type": Spec("str"),
@@ -29,23 +33,23 @@ GAS_BUILDERS_SCHEMA = {
     "evrard_sphere": Section({
         "type": Spec("str"),
         "mass": Spec("float", 1.0, "M, the sphere's mass", check=positive),
-        "radius": Spec("float", 1.0, "R, its radius; the case's length is its diameter 2 R", check=positive),
+        "radius": SPHERE_RADIUS,
         "u": Spec("float", 0.05, "the specific internal energy everywhere (Evrard: 0.05 G M / R)", check=positive),
-        "centre": Spec("vector", doc="its centre", length="dim"),
+        "centre": SPHERE_CENTRE,
     }, "a cold gas sphere at rest with rho = M / (2 pi R^2 r) (Evrard 1988), for physics.self_gravity"),
     "polytrope_sphere": Section({
         "type": Spec("str"),
         "mass": Spec("float", 1.0, "M, the star's mass", check=positive),
         "radius": Spec("float", 1.0, "R, its radius (K = 2 G R^2 / pi); the case's length is its diameter 2 R",
                        check=positive),
-        "centre": Spec("vector", doc="its centre", length="dim"),
+        "centre": SPHERE_CENTRE,
     }, "a polytrope of index 1 in equilibrium, rho = rho_c sin(xi) / xi (gamma 2, physics.self_gravity)"),
     "singular_isothermal_sphere": Section({
         "type": Spec("str"),
-        "radius": Spec("float", 1.0, "R, its radius; the case's length is its diameter 2 R", check=positive),
+        "radius": SPHERE_RADIUS,
         "inner_radius": Spec("float", doc="r_in: the gas begins here; inside is the central sink's mass "
                              "2 c_s^2 r_in / G (give a sink builder of that mass at the centre)", check=positive),
-        "centre": Spec("vector", doc="its centre", length="dim"),
+        "centre": SPHERE_CENTRE,
     }, "Shu's (1977) singular isothermal sphere at rest, rho = c_s^2 / (2 pi G r^2) for r_in < r < R "
        "(physics.gas.eos isothermal, physics.self_gravity)"),
     "noh": Section({
@@ -59,12 +63,12 @@ GAS_BUILDERS_SCHEMA = {
     "rotating_cloud": Section({
         "type": Spec("str"),
         "mass": Spec("float", 1.0, "M, the cloud's mass", check=positive),
-        "radius": Spec("float", 1.0, "R, its radius; the case's length is its diameter 2 R", check=positive),
+        "radius": SPHERE_RADIUS,
         "omega": Spec("float", 0.0, "its angular speed about z (solid rotation)"),
         "perturbation": Spec("float", 0.1, "A: rho = rho0 (1 + A cos(m phi))",
                              check=lambda v: None if 0 <= v <= 0.5 else "must be in [0, 0.5]"),
         "mode": Spec("int", 2, "m, the perturbation's azimuthal mode", check=at_least(1)),
-        "centre": Spec("vector", doc="its centre", length="dim"),
+        "centre": SPHERE_CENTRE,
     }, "a uniform cloud in solid rotation with an azimuthal density perturbation (Boss & Bodenheimer 1979; "
        "isothermal or barotropic, physics.self_gravity)"),
     "jeans_wave": Section({

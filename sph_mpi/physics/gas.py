@@ -182,6 +182,13 @@ def barotropic_gas(rho, kind, n, gamma, c_iso, rho_crit, p, cs, u):
         u[i] = p[i] / ((gamma - 1.0) * rho[i])
 
 
+@njit(inline="always")
+def _balsara_switched(alpha, divv, curlv, cs, h):
+    """alpha f, f = |div v| / (|div v| + |curl v| + 1e-4 c / h): Balsara's (1995) factor, near 0 in shear."""
+    d = abs(divv)
+    return alpha * d / (d + curlv + 1e-4 * cs / h + 1e-300)
+
+
 CD_DECAY = 0.1  # alpha decays behind a shock over h / (CD_DECAY c): a few smoothing lengths (Cullen & Dehnen 2010)
 
 
@@ -215,8 +222,7 @@ def cullen_dehnen(divv, divv_prev, curlv, cs, h, kind, n, alpha_max, dt, alpha_s
             a = loc + (a - loc) * np.exp(-dt * CD_DECAY * cs[i] / h[i])
         alpha_shock[i] = a
         divv_prev[i] = divv[i]
-        d = abs(divv[i])
-        out[i] = a * d / (d + curlv[i] + 1e-4 * cs[i] / h[i] + 1e-300)
+        out[i] = _balsara_switched(a, divv[i], curlv[i], cs[i], h[i])
 
 
 @njit(cache=True, parallel=True)
@@ -226,8 +232,7 @@ def balsara(divv, curlv, cs, h, kind, n, alpha, switch, out):
         if kind[i] != FLUID:
             continue
         if switch:
-            a = abs(divv[i])
-            out[i] = alpha * a / (a + curlv[i] + 1e-4 * cs[i] / h[i] + 1e-300)
+            out[i] = _balsara_switched(alpha, divv[i], curlv[i], cs[i], h[i])
         else:
             out[i] = alpha
 

@@ -28,8 +28,9 @@ from numba import njit
 
 
 @njit(cache=True)
-def _cic(x, lo, dx, n):
-    """The lower cell index and the weights of the upper neighbour along each axis (periodic)."""
+def _corners(x, lo, dx, n, cells, weights):
+    """The 8 cells (periodic) nearest x and their cloud-in-cell weights, into cells (8 x 3) and weights (8)."""
+    k = 0
     i0 = np.empty(3, np.int64)
     f = np.empty(3)
     for d in range(3):
@@ -37,45 +38,39 @@ def _cic(x, lo, dx, n):
         fl = np.floor(s)
         i0[d] = int(fl) % n[d]
         f[d] = s - fl
-    return i0, f
+    for a in range(2):
+        wa = f[0] if a else 1.0 - f[0]
+        for b in range(2):
+            wb = f[1] if b else 1.0 - f[1]
+            for c in range(2):
+                cells[k, 0], cells[k, 1], cells[k, 2] = (i0[0] + a) % n[0], (i0[1] + b) % n[1], (i0[2] + c) % n[2]
+                weights[k] = wa * wb * (f[2] if c else 1.0 - f[2])
+                k += 1
 
 
 @njit(cache=True)
 def assign(x, m, lo, dx, n, rho):
     """rho[mesh] += m / cell volume by cloud-in-cell, the particles in their order."""
     vol = dx[0] * dx[1] * dx[2]
+    cells, weights = np.empty((8, 3), np.int64), np.empty(8)
     for p in range(x.shape[0]):
-        i0, f = _cic(x[p], lo, dx, n)
-        for a in range(2):
-            wa = f[0] if a else 1.0 - f[0]
-            ia = (i0[0] + a) % n[0]
-            for b in range(2):
-                wb = f[1] if b else 1.0 - f[1]
-                ib = (i0[1] + b) % n[1]
-                for c in range(2):
-                    wc = f[2] if c else 1.0 - f[2]
-                    rho[ia, ib, (i0[2] + c) % n[2]] += m[p] * wa * wb * wc / vol
+        _corners(x[p], lo, dx, n, cells, weights)
+        for k in range(8):
+            rho[cells[k, 0], cells[k, 1], cells[k, 2]] += m[p] * weights[k] / vol
 
 
 @njit(cache=True)
 def interpolate(x, lo, dx, n, field, out):
     """out[p] = the mesh's field at particle p by the same cloud-in-cell weights."""
     comps = field.shape[0]
+    cells, weights = np.empty((8, 3), np.int64), np.empty(8)
     for p in range(x.shape[0]):
-        i0, f = _cic(x[p], lo, dx, n)
-        for k in range(comps):
-            out[p, k] = 0.0
-        for a in range(2):
-            wa = f[0] if a else 1.0 - f[0]
-            ia = (i0[0] + a) % n[0]
-            for b in range(2):
-                wb = f[1] if b else 1.0 - f[1]
-                ib = (i0[1] + b) % n[1]
-                for c in range(2):
-                    w = wa * wb * (f[2] if c else 1.0 - f[2])
-                    ic = (i0[2] + c) % n[2]
-                    for k in range(comps):
-                        out[p, k] += w * field[k, ia, ib, ic]
+        _corners(x[p], lo, dx, n, cells, weights)
+        for c in range(comps):
+            out[p, c] = 0.0
+        for k in range(8):
+            for c in range(comps):
+                out[p, c] += weights[k] * field[c, cells[k, 0], cells[k, 1], cells[k, 2]]
 
 
 def mesh_field(x, m, lo, hi, cells, G, at=None):

@@ -35,6 +35,15 @@ from numba import njit, prange
 from .softening import field_over_r, pair_field, potential
 
 
+@njit(inline="always")
+def _pull(xa, xb, mb, eps, G, kappa, bounds, field, psi):
+    """The softened pull of mass mb at xb on a unit mass at xa: (a_x, a_y, a_z, phi)."""
+    dx, dy, dz = xa[0] - xb[0], xa[1] - xb[1], xa[2] - xb[2]
+    r = np.sqrt(dx * dx + dy * dy + dz * dz)
+    f = G * mb * field_over_r(r, eps, kappa, bounds, field)
+    return -f * dx, -f * dy, -f * dz, G * mb * potential(r, eps, kappa, bounds, psi)
+
+
 @njit(cache=True, parallel=True)
 def sink_gravity(xs, ms, xg, mg, eps, G, kappa, bounds, field, psi, a_gas, phi_gas, a_sink, phi_sink):
     """The sinks' pull on the gas (a_gas, phi_gas: gas by id) and the gas's and the other sinks' on
@@ -43,34 +52,27 @@ def sink_gravity(xs, ms, xg, mg, eps, G, kappa, bounds, field, psi, a_gas, phi_g
     for j in prange(ng):
         ax = ay = az = ph = 0.0
         for s in range(ns):
-            dx, dy, dz = xg[j, 0] - xs[s, 0], xg[j, 1] - xs[s, 1], xg[j, 2] - xs[s, 2]
-            r = np.sqrt(dx * dx + dy * dy + dz * dz)
-            f = G * ms[s] * field_over_r(r, eps, kappa, bounds, field)
-            ax -= f * dx
-            ay -= f * dy
-            az -= f * dz
-            ph += G * ms[s] * potential(r, eps, kappa, bounds, psi)
+            px, py, pz, pp = _pull(xg[j], xs[s], ms[s], eps, G, kappa, bounds, field, psi)
+            ax += px
+            ay += py
+            az += pz
+            ph += pp
         a_gas[j, 0], a_gas[j, 1], a_gas[j, 2], phi_gas[j] = ax, ay, az, ph
     for s in prange(ns):
         ax = ay = az = ph = 0.0
         for j in range(ng):
-            dx, dy, dz = xs[s, 0] - xg[j, 0], xs[s, 1] - xg[j, 1], xs[s, 2] - xg[j, 2]
-            r = np.sqrt(dx * dx + dy * dy + dz * dz)
-            f = G * mg[j] * field_over_r(r, eps, kappa, bounds, field)
-            ax -= f * dx
-            ay -= f * dy
-            az -= f * dz
-            ph += G * mg[j] * potential(r, eps, kappa, bounds, psi)
+            px, py, pz, pp = _pull(xs[s], xg[j], mg[j], eps, G, kappa, bounds, field, psi)
+            ax += px
+            ay += py
+            az += pz
+            ph += pp
         for t in range(ns):
-            if t == s:
-                continue
-            dx, dy, dz = xs[s, 0] - xs[t, 0], xs[s, 1] - xs[t, 1], xs[s, 2] - xs[t, 2]
-            r = np.sqrt(dx * dx + dy * dy + dz * dz)
-            f = G * ms[t] * field_over_r(r, eps, kappa, bounds, field)
-            ax -= f * dx
-            ay -= f * dy
-            az -= f * dz
-            ph += G * ms[t] * potential(r, eps, kappa, bounds, psi)
+            if t != s:
+                px, py, pz, pp = _pull(xs[s], xs[t], ms[t], eps, G, kappa, bounds, field, psi)
+                ax += px
+                ay += py
+                az += pz
+                ph += pp
         a_sink[s, 0], a_sink[s, 1], a_sink[s, 2], phi_sink[s] = ax, ay, az, ph
 
 
