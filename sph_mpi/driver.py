@@ -53,7 +53,8 @@ class Simulation:
         self.domain = Domain(*(case["domain"][k] for k in ("lo", "hi", "periodic")))
         self.domain.check_radius(self.scheme.radius)
         self.dec = Decomposition(self.comm, self.domain)
-        self.state = ParticleState(case["dim"], self.scheme.fields, self.scheme.conserved)
+        kept = list(self.scheme.reach.kept_fields)  # the positions of the last search, under a kept list
+        self.state = ParticleState(case["dim"], self.scheme.fields + kept, self.scheme.conserved + kept)
         self.timers: dict[str, float] = defaultdict(float)
         self.balance = Balance(self.comm.size, case["parallel"]["wall_weight"], case["parallel"]["rebalance_threshold"])
         self.stepper = Stepper(self.comm, self.scheme, self.domain, self.dec, self.state, self.balance, self.timers)
@@ -114,8 +115,8 @@ class Simulation:
         rows, attrs, self.counts = read_checkpoint(path, self.comm, self.state.conserved, self.case)
         self._admit(sum(self.counts.values()))  # on fewer ranks, a run may no longer fit
         self.t, self.step, self.dt = float(attrs["time"]), int(attrs["step"]), float(attrs["dt"])
-        self.scheme.restore_kept_state(attrs, path)
         self._distribute(rows)
+        self.stepper.restore_kept_state(attrs, path)
         self.budget0 = self.budget()
         del rows
         return_freed_heap()
@@ -148,7 +149,7 @@ class Simulation:
                                                    self._signal_seen, self._unstable)
         every = self.watchdog.backup_every
         if every is not None and self.step % every == 0:
-            self._backup.take(self.t, self.step, dt, self.state.conserved_owned(), self.scheme.kept_state())
+            self._backup.take(self.t, self.step, dt, self.state.conserved_owned(), self.stepper.kept_state())
         return dt
 
     def budget(self) -> dict:
@@ -164,7 +165,7 @@ class Simulation:
                 b = self._backup
                 self.t, self.step, self.dt = b.t, b.step, b.dt
                 self.state.set_owned(b.rows())
-                self.scheme.restore_kept_state(b.extra)
+                self.stepper.restore_kept_state(b.extra)
                 self.write_checkpoint()
             self.summary(self.step, self.timers.get("stepping", 0.0), self.status)
         raise UnstableError(message)
@@ -235,7 +236,7 @@ class Simulation:
     def write_checkpoint(self) -> str:
         """Every conserved field and the integrator state; the oldest beyond ``checkpoints_kept`` go."""
         return self._timed_output(self.folder.write_checkpoint, self._datasets(self.state.conserved), self.step,
-                                  self.t, self.dt, self.scheme.kept_state())
+                                  self.t, self.dt, self.stepper.kept_state())
 
     snapshots = property(lambda self: self.folder.snapshots if self.folder is not None else [])
     checkpoints = property(lambda self: self.folder.checkpoints if self.folder is not None else [])

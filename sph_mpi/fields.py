@@ -95,6 +95,8 @@ _REGISTRY = [
     Field("body", "body", "i1", SCALAR, "1", "moving body code: 0 none, k the k-th moving wall box (sph_mpi.motion)"),
     Field("x0", "initial_position", "f8", VECTOR, "m",
           "a particle's position at t = 0: a moving body's motion places it; a total-Lagrangian solid's reference"),
+    Field("x_searched", "neighbour_search_position", "f8", VECTOR, "m",
+          "a particle's position at the last neighbour search: a restart finds the kept list's candidates there"),
     Field("ab", "body_acceleration", "f8", VECTOR, "m/s^2", "a moving body's prescribed acceleration (wall model)"),
     Field("strain_rate", "strain_rate", "f8", TENSOR, "1/s",
           "D = (grad v + grad v^T) / 2, the symmetric velocity gradient (tensor_labels order)"),

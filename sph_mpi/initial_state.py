@@ -47,6 +47,8 @@ def initial_rows(comm, scheme, case) -> tuple[dict[str, np.ndarray], dict[str, i
     for f in ("material", "body", "x0"):
         if f in sch.conserved:
             rows[f] = cat(f)
+    for f in sch.reach.kept_fields:  # where the kept neighbour list was searched: the first search sets it
+        rows[f] = rows["x"].copy()
     if "rho" in sch.conserved:  # integrated (continuity); under summation it is recomputed
         rows["rho"] = rho
     if sch.variable_h:  # gas: u from the EOS, and a first h from the lattice density (a sink brings its own)

@@ -31,6 +31,20 @@ _KEEP = _OWNED | _ACTIVE
 
 
 @njit(inline="always")
+def _distance2(xi0, xi1, xi2, x, j, dim):
+    """|x_i - x[j]|^2, x_i given by its components (those beyond dim unused)."""
+    d0 = xi0 - x[j, 0]
+    r2 = d0 * d0
+    if dim > 1:
+        d1 = xi1 - x[j, 1]
+        r2 += d1 * d1
+    if dim > 2:
+        d2 = xi2 - x[j, 2]
+        r2 += d2 * d2
+    return r2
+
+
+@njit(inline="always")
 def _half_fixed_body(xs, dim, cell_start, rows, stencil, span, flag, radius, start, nbr):
     """Fill start[0:n+1] and nbr with the half list; returns the number of pairs, or -1 if nbr is
     too short. Row slot q is the row at canonical position q."""
@@ -60,14 +74,7 @@ def _half_fixed_body(xs, dim, cell_start, rows, stencil, span, flag, radius, sta
             if k + (b - a) > cap:
                 return -1  # too small: the caller retries with more room
             for jj in range(np.uint64(a), np.uint64(b)):  # unsigned: no wraparound guard (ROW)
-                d0 = xi0 - xs[jj, 0]
-                r2 = d0 * d0
-                if dim > 1:
-                    d1 = xi1 - xs[jj, 1]
-                    r2 += d1 * d1
-                if dim > 2:
-                    d2 = xi2 - xs[jj, 2]
-                    r2 += d2 * d2
+                r2 = _distance2(xi0, xi1, xi2, xs, jj, dim)
                 j = rows[jj]
                 # Branch-free: always store, advance only for a pair within reach that someone
                 # needs. In a disordered flow the accept/reject pattern is random, and a branch
@@ -134,6 +141,37 @@ def _variable_variant(dim):
 
 _half_fixed = by_dimension(_half_fixed_body, _fixed_variant, 1)
 _half_variable = by_dimension(_half_variable_body, _variable_variant, 1)
+
+
+@njit(inline="always")
+def _prune_body(x, dim, order, cand_start, cand, radius, start, nbr):
+    """The pairs of the candidate list still within ``radius`` at the positions ``x``, in the
+    candidates' order, into start[0:n+1] and nbr; returns their number. A subset of a half list
+    in canonical order is one too, and keeps its slabs valid."""
+    r2max = radius * radius
+    k = 0
+    start[0] = 0
+    for q in range(order.shape[0]):
+        i = order[q]
+        xi0 = x[i, 0]
+        xi1 = x[i, 1] if dim > 1 else 0.0
+        xi2 = x[i, 2] if dim > 2 else 0.0
+        for c in range(cand_start[q], cand_start[q + 1]):
+            j = cand[c]
+            nbr[k] = j  # branch-free, as in the search
+            k += _distance2(xi0, xi1, xi2, x, j, dim) < r2max
+        start[q + 1] = k
+    return k
+
+
+def _prune_variant(dim):
+    @njit(cache=True)
+    def prune_d(x, order, cand_start, cand, radius, start, nbr):
+        return _prune_body(x, dim, order, cand_start, cand, radius, start, nbr)
+    return prune_d
+
+
+_prune = by_dimension(_prune_body, _prune_variant, 1)
 
 @njit(cache=True)
 def _slot_flags(rows, n_owned, inert, flag):
@@ -226,30 +264,50 @@ class NeighbourList:
     slab and the next (sph_mpi.physics explains the two-phase sums this allows).
 
     ``radius`` is a fixed interaction radius, or ``h`` (per row) with ``kappa`` gives the pair
-    radius kappa max(h_i, h_j). One search buffer is kept from build to build (it is the largest
-    array a run holds): sized to the last build's pairs plus a margin, grown when too short.
+    radius kappa max(h_i, h_j).
+
+    A list kept over steps (a Verlet list, ``skin`` > 0, fixed radius only): the search keeps,
+    as *candidates*, every pair within radius (1 + skin), and the list is the candidates within
+    the radius. While no row has moved farther than skin radius / 2 since the search, no pair
+    outside the candidates can have come within the radius, so :meth:`prune` at the rows' new
+    positions gives every pair a new search would give, in the canonical order of the search:
+    a candidate pair costs one distance a step instead of a search over cells.
+
+    The buffers (the largest arrays a run holds) are kept from build to build: sized to the last
+    build's pairs plus a margin, grown when too short.
     """
 
     def __init__(self):
-        self._start = np.zeros(1, np.int32)
-        self._buf = np.zeros(0, ROW)
+        self._search_start = np.zeros(1, np.int32)
+        self._search_buf = np.zeros(0, ROW)
+        self._start = self._search_start  # without a skin the list is the search's own
+        self._buf = self._search_buf
         self._flag = np.zeros(0, np.int8)
         self.start = self._start[:1]
         self.nbr = self._buf[:0]
+        self.cand_start, self.cand = self.start, self.nbr
         self.order = np.zeros(0, ROW)
         self.pos = np.zeros(0, ROW)
         self.bounds = np.zeros(2, np.int64)
         self.n_owned = 0
+        self.radius = 0.0
+        self.skin = 0.0
+        self.builds = 0  # searches over cells (the prunes between them are not counted)
         self._full = None
 
     def build(self, grid: CellGrid, x, n_owned: int, radius: float | None = None, h=None, kappa=None,
-              inert=None, slabs: int = 1, scratch: Scratch | None = None):
-        """The list of the rows of ``grid`` (positions ``x``). The search reads the positions in
-        canonical order, sequentially rather than through the row indirection, from a copy in
-        slot 0 of ``scratch`` (a Scratch of its own if none is given): the copy lives only as
-        long as the search, so it shares its memory with the stages' temporaries. The rows'
-        flags are kept in canonical order too (a gather through the rows cost a tenth of the
-        search, more on a rank whose ghost rows sit apart from its owned ones)."""
+              inert=None, slabs: int = 1, scratch: Scratch | None = None, skin: float = 0.0):
+        """The list of the rows of ``grid`` (positions ``x``); with ``skin`` > 0 (a fixed
+        ``radius`` only) the candidates within radius (1 + skin) too, for :meth:`prune`.
+
+        The search reads the positions in canonical order, sequentially rather than through the
+        row indirection, from a copy in slot 0 of ``scratch`` (a Scratch of its own if none is
+        given): the copy lives only as long as the search, so it shares its memory with the
+        stages' temporaries. The rows' flags are kept in canonical order too (a gather through
+        the rows cost a tenth of the search, more on a rank whose ghost rows sit apart from its
+        owned ones)."""
+        if skin and h is not None:
+            raise ValueError("a neighbour list kept over steps needs one fixed radius")
         n = grid.rows.shape[0]
         xs = (scratch or Scratch()).rows(0, n, x.shape[1])
         np.take(x[:n], grid.rows, axis=0, out=xs)
@@ -257,43 +315,59 @@ class NeighbourList:
             self._flag = np.empty(n + n // 8, np.int8)
         flag = self._flag[:n]
         _slot_flags(grid.rows, n_owned, np.zeros(0, np.bool_) if inert is None else inert[:n], flag)
-        if self._buf.shape[0] == 0:
-            self._buf = np.empty(_first_guess(grid, n), ROW)
-        elif self._buf.shape[0] > 1.3 * self.pairs + 8192:  # shrink to the pairs plus a margin
-            self._buf = np.empty(int(1.05 * self.pairs) + 4096, ROW)
-        dim = x.shape[1]
-        while True:
-            start = self._offsets(n)
-            if h is None:
-                k = _half_fixed(xs, dim, grid.cell_start, grid.rows, grid.stencil,
-                                grid.span, flag, float(radius), start, self._buf)
-            else:
-                k = _half_variable(xs, dim, h, float(kappa), grid.cell_start, grid.rows,
-                                   grid.stencil, grid.span, flag, start, self._buf)
-            if k >= 0:
-                break
-            self._buf = np.empty(int(1.2 * self._buf.shape[0]) + 4096, ROW)
-        # (the branch-free search stores every candidate of a stencil range before deciding, so
-        # the buffer keeps room for one such range beyond the pairs)
-        self.start, self.nbr = start, self._buf[:k]
+        reach = None if h is not None else float(radius) * (1.0 + skin)
+        start, k = self._search(grid, xs, n, flag, reach, h, kappa)
+        self.cand_start, self.cand = start, self._search_buf[:k]
         self.order, self.pos, self.n_owned = grid.rows, grid.pos, n_owned
-        self.bounds = self._slab_bounds(n, slabs)
-        self._full = None
+        self.radius, self.skin = (0.0, 0.0) if h is not None else (float(radius), float(skin))
+        self.builds += 1
+        if skin:
+            self.prune(x)
+        else:
+            self._start, self._buf = self._search_start, self._search_buf
+            self.start, self.nbr = self.cand_start, self.cand
+            self._full = None
+        self.bounds = self._slab_bounds(n, slabs)  # valid for the candidates, so for any prune
         return self
 
-    def _offsets(self, n: int):
-        """The pair offsets of n rows: int32 while the search buffer's length fits in it (half
-        the bytes of int64; 2^31 pairs would be some 200 million particles on one rank)."""
-        dtype = np.int32 if self._buf.shape[0] < _INT32_MAX else np.int64
-        if self._start.shape[0] < n + 1 or self._start.dtype != dtype:
-            self._start = np.empty(n + 1 + n // 32, dtype)
-        return self._start[: n + 1]
+    def _search(self, grid, xs, n, flag, radius, h, kappa):
+        """The half list of the cells' search into the search buffers: (offsets, pairs)."""
+        if self._search_buf.shape[0] == 0:
+            self._search_buf = np.empty(_first_guess(grid, n), ROW)
+        elif self._search_buf.shape[0] > 1.3 * self.cand.shape[0] + 8192:  # shrink to the pairs and a margin
+            self._search_buf = np.empty(int(1.05 * self.cand.shape[0]) + 4096, ROW)
+        dim = xs.shape[1]
+        while True:
+            self._search_start = start = _offsets(self._search_start, n, self._search_buf.shape[0])
+            if h is None:
+                k = _half_fixed(xs, dim, grid.cell_start, grid.rows, grid.stencil,
+                                grid.span, flag, radius, start, self._search_buf)
+            else:
+                k = _half_variable(xs, dim, h, float(kappa), grid.cell_start, grid.rows,
+                                   grid.stencil, grid.span, flag, start, self._search_buf)
+            if k >= 0:
+                # (the branch-free search stores every candidate of a stencil range before
+                # deciding, so the buffer keeps room for one such range beyond the pairs)
+                return start[: n + 1], k
+            self._search_buf = np.empty(int(1.2 * self._search_buf.shape[0]) + 4096, ROW)
+
+    def prune(self, x) -> None:
+        """The list at the positions ``x``: the candidates of the last build within its radius.
+        Valid while no row has moved farther than skin radius / 2 since that build (the caller
+        keeps that bound: the halo keeper's)."""
+        n, m = self.order.shape[0], self.cand.shape[0]
+        if self._buf is self._search_buf or not m <= self._buf.shape[0] <= 1.3 * m + 8192:
+            self._buf = np.empty(m + m // 16 + 4096, ROW)  # the pairs are at most the candidates
+        self._start = _offsets(None if self._start is self._search_start else self._start, n, self._buf.shape[0])
+        k = _prune(x, x.shape[1], self.order, self.cand_start, self.cand, self.radius, self._start, self._buf)
+        self.start, self.nbr = self._start[: n + 1], self._buf[:k]
+        self._full = None
 
     def _slab_bounds(self, n: int, slabs: int):
         """As many slabs as asked for (threads), fewer if a rank is too thin for them."""
         while slabs > 1:
             bounds = np.linspace(0, n, slabs + 1).astype(np.int64)
-            if _slabs_are_valid(self.start, self.nbr, self.pos, bounds):
+            if _slabs_are_valid(self.cand_start, self.cand, self.pos, bounds):
                 return bounds
             slabs //= 2
         return np.array([0, n], np.int64)
@@ -308,11 +382,14 @@ class NeighbourList:
 
     @property
     def nbytes(self) -> int:
-        """Bytes held by the search buffer, the offsets and the row flags (not the grid's order)."""
-        return self._buf.nbytes + self._start.nbytes + self._flag.nbytes
+        """Bytes held by the buffers of the search and the list, and the row flags (not the grid's order)."""
+        held = self._search_buf.nbytes + self._search_start.nbytes + self._flag.nbytes
+        if self._buf is not self._search_buf:
+            held += self._buf.nbytes + self._start.nbytes
+        return held
 
     def full(self) -> GatherList:
-        """The gather view (built once per search, for the kernels that need every neighbour of
+        """The gather view (built once per list, for the kernels that need every neighbour of
         a row in one place: per-particle iterations, the operators of :mod:`sph_mpi.operators`)."""
         if self._full is None:
             fstart = np.empty(self.n_owned + 1, np.int64)
@@ -321,6 +398,16 @@ class NeighbourList:
             _transpose(self.order, self.start, self.nbr, self.n_owned, fstart, fnbr)
             self._full = GatherList(fstart, fnbr[: fstart[-1]])
         return self._full
+
+
+def _offsets(buf, n: int, pairs_room: int):
+    """Room for the pair offsets of n rows (``buf`` when it fits): int32 while the pair buffer's
+    length fits in it (half the bytes of int64; 2^31 pairs would be some 200 million particles
+    on one rank)."""
+    dtype = np.int32 if pairs_room < _INT32_MAX else np.int64
+    if buf is None or buf.shape[0] < n + 1 or buf.dtype != dtype:
+        return np.empty(n + 1 + n // 32, dtype)
+    return buf
 
 
 def _first_guess(grid: CellGrid, n: int) -> int:

@@ -26,7 +26,8 @@ H_REACH_MIN = 1.2  # the reach every run starts from and eases back to
 class FixedReach:
     """One radius for the whole run (kappa h)."""
 
-    moves = False  # rows and radius unchanged: a kept halo plan holds, and only its rows can leave
+    moves = False  # one radius: the halo plan and the neighbour list are kept with a skin while they hold
+    kept_fields = ("x_searched",)  # where the kept list was searched: a restart searches there again
 
     def __init__(self, radius: float):
         self.r = float(radius)
@@ -34,8 +35,12 @@ class FixedReach:
     def radius(self, st, global_max, domain) -> float:
         return self.r
 
-    def build(self, nl, grid, st, inert, slabs, scratch, stages) -> None:
-        nl.build(grid, st["x"], st.n_owned, radius=self.r, inert=inert, slabs=slabs, scratch=scratch)
+    def build(self, nl, grid, st, inert, slabs, scratch, stages, skin: float, at: str = "x") -> None:
+        """The list of the rows searched at the positions ``at``, pruned at ``x`` (a restart
+        resuming a kept list searches where the interrupted run did)."""
+        nl.build(grid, st[at], st.n_owned, radius=self.r, inert=inert, slabs=slabs, scratch=scratch, skin=skin)
+        if at != "x":
+            nl.prune(st["x"])
 
     def widen(self) -> None:  # pragma: no cover - no stage of a fixed-h scheme reports
         raise AssertionError("a fixed-h scheme has nothing to widen")
@@ -71,6 +76,7 @@ class SmoothingLengthReach:
     """Per-particle h: the reach kappa h_reach max h, no h beyond h_max_factor x the largest initial h."""
 
     moves = True
+    kept_fields = ()
 
     def __init__(self, kappa: float, h_max_factor: float):
         self.kappa, self.h_max_factor = float(kappa), float(h_max_factor)
@@ -88,8 +94,8 @@ class SmoothingLengthReach:
             raise CaseError(f"smoothing lengths grew too large for the periodic box: {exc}") from None
         return radius
 
-    def build(self, nl, grid, st, inert, slabs, scratch, stages) -> None:
-        reach = self.h_reach * st["h"]
+    def build(self, nl, grid, st, inert, slabs, scratch, stages, skin: float, at: str = "x") -> None:
+        reach = self.h_reach * st["h"]  # (no skin: h changes every step, and the list with it)
         nl.build(grid, st["x"], st.n_owned, h=reach, kappa=self.kappa, inert=inert, slabs=slabs, scratch=scratch)
         for stage in stages:
             if stage.reports:  # how far each h may grow: the list holds everyone within that

@@ -309,6 +309,9 @@ def read_checkpoint(path, comm, conserved: list[str], case: dict) -> tuple[dict,
     by_dataset = {FIELDS[f].dataset: f for f in conserved}
     rows = {by_dataset[k]: v for k, v in snap.fields.items() if k in by_dataset}
     missing = set(conserved) - set(rows)
+    if "x_searched" in missing and "x" in rows:  # from before kept neighbour lists: searched afresh
+        rows["x_searched"] = rows["x"].copy()
+        missing.discard("x_searched")
     if missing:
         raise CaseError(f"--restart: {path} lacks {', '.join(FIELDS[f].dataset for f in sorted(missing))}")
     # a clamp's rows count with their solid

@@ -2,9 +2,10 @@
 
     kick(dt/2) -> advection hook (v~ under the transport velocity) -> drift(dt) -> prescribed
     motion of moving walls -> predict ->
-    exchange point: wrap periodic, [rebalance], migrate, [re-sort by cell], halo (the kept plan
-    while it holds), cell list, neighbour list -> stages, with the halo refreshes the scheme
-    planned -> kick(dt/2)
+    exchange point: while the kept halo plan and neighbour list hold, the ghosts refreshed and
+    the list pruned; else wrap periodic, [rebalance], migrate, [re-sort by cell], a new halo
+    plan, cell list, neighbour list -> stages, with the halo refreshes the scheme planned ->
+    kick(dt/2)
 
 The stepper owns the per-step machinery (neighbour list, cell grid, scratch, halo keeper); the
 scheme supplies what differs between schemes through its hooks (``advection``, ``reach``,
@@ -24,7 +25,7 @@ from mpi4py import MPI
 from . import exchange_check
 from .exchange_check import ExchangeCheck
 from .fields import ACCRETED
-from .halo_keeper import HaloKeeper
+from .halo_keeper import HALO_SKIN, HaloKeeper
 from .integrator import kick_scalar, kick_vector
 from .cells import CellGrid, cell_order
 from .neighbours import NeighbourList
@@ -98,9 +99,71 @@ class Stepper:
             bal.total = self.comm.allreduce(bal.load) if self.comm.size > 1 else bal.load
 
     def exchange(self, step: int, reorder: bool = False) -> None:
-        """Migrate, [reorder], halo plan and exchange, cell list, neighbour list."""
-        st, sch, tm, bal = self.state, self.scheme, self.timers, self.balance
+        """[Migrate, reorder], halo plan and exchange, cell list, neighbour list.
+
+        Under one radius (``reach.moves`` false) the plan and the list are kept while they hold
+        (:mod:`sph_mpi.halo_keeper`): the ghosts are refreshed by the kept plan and the list is
+        pruned at the new positions; the rows migrate, wrap and rebalance only when the list
+        is searched again. Under per-particle h the list is searched and the rows migrate
+        every step."""
+        st, sch, tm = self.state, self.scheme, self.timers
         t0 = time.perf_counter()
+        radius = sch.reach.radius(st, self._global_max, self.domain)
+        reordered = reorder or step % REORDER_EVERY == 0
+        changed = False
+        if sch.reach.moves:
+            changed = self._migrate()
+        kept = self.halo.holds(radius, fresh=changed or reordered)
+        resumed = self.halo.resuming  # a restart's rows are where their owners' boxes hold them
+        if not kept and not sch.reach.moves and not resumed:
+            self._migrate()
+        t1 = time.perf_counter()
+        tm["migrate"] += t1 - t0
+        if reordered:
+            st.permute_owned(cell_order(st.owned("x"), st.owned("id"), st.n_owned, self.domain.lo, radius))
+        plan = self.halo.plan if kept else self.halo.new_plan(st.owned("x"), st.n_owned, radius)
+        st.set_ghost_count(plan.n_ghost)
+        plan.exchange(st.capacity_arrays(sch.replayed_halo_fields if kept else sch.halo_fields), shifted="x")
+        t2 = time.perf_counter()
+        tm["halo"] += t2 - t1
+        if kept and not sch.reach.moves:
+            self.nl.prune(st["x"])
+        else:
+            at = "x"
+            if resumed:  # the candidates where the interrupted run searched: the same list, in its order
+                at = "x_searched"
+                plan.exchange(st.capacity_arrays([at]), shifted=at)
+            elif sch.reach.kept_fields:
+                st.owned("x_searched")[:] = st.owned("x")
+            inert = None if sch.inert_kind is None else st["kind"] == sch.inert_kind
+            self.grid = CellGrid(self.domain.lo, radius * (1.0 + self._skin), st[at], st["id"],
+                                 reuse=self.grid, inert=inert)
+            # one slab of the pair sums per thread
+            sch.reach.build(self.nl, self.grid, st, inert, numba.get_num_threads(), self.scratch, sch.stages,
+                            self._skin, at)
+        tm["neighbours"] += time.perf_counter() - t2
+
+    def kept_state(self) -> dict:
+        """What a checkpoint keeps beyond the rows: the scheme's (a structure's nodes) and, under a
+        kept neighbour list, how far rows have moved since its search."""
+        kept = self.scheme.kept_state()
+        if self.scheme.reach.kept_fields:
+            kept["search_moved"] = self.halo.moved
+        return kept
+
+    def restore_kept_state(self, saved: dict, source="the backup") -> None:
+        self.scheme.restore_kept_state(saved, source)
+        if self.scheme.reach.kept_fields and "search_moved" in saved:  # (an older checkpoint: searched afresh)
+            self.halo.resume(float(saved["search_moved"]))
+
+    @property
+    def _skin(self) -> float:
+        """The neighbour list's skin: the halo plan's under one radius, none when it follows h."""
+        return 0.0 if self.scheme.reach.moves else HALO_SKIN
+
+    def _migrate(self) -> bool:
+        """Wrap periodic, [rebalance], migrate (collective); whether this rank's rows changed."""
+        st, bal = self.state, self.balance
         x = st.owned("x")
         wrapped = self.domain.wrap(x)  # a wrapped row jumped by L: the halo plan must be rebuilt
         rebalanced = bal.due()
@@ -110,28 +173,12 @@ class Stepper:
         rows = None  # on one rank nothing migrates
         if self.comm.size > 1:
             # while the last plan holds, only the rows it sends can have left
-            suspects = None if (wrapped or rebalanced or sch.reach.moves) else self.halo.rows_that_can_leave()
+            suspects = None if (wrapped or rebalanced or self.scheme.reach.moves) else self.halo.rows_that_can_leave()
             rows = self.dec.migrate(st.conserved_owned(), "x", suspects=suspects)
         if rows is not None:
             st.set_owned(rows)
             bal.count(st.owned("kind"))
-        t1 = time.perf_counter()
-        tm["migrate"] += t1 - t0
-        radius = sch.reach.radius(st, self._global_max, self.domain)
-        reordered = reorder or step % REORDER_EVERY == 0
-        if reordered:
-            st.permute_owned(cell_order(st.owned("x"), st.owned("id"), st.n_owned, self.domain.lo, radius))
-        plan, kept = self.halo.plan_for(st.owned("x"), st.n_owned, radius,
-                                        fresh=rows is not None or reordered or rebalanced or wrapped > 0)
-        st.set_ghost_count(plan.n_ghost)
-        plan.exchange(st.capacity_arrays(sch.replayed_halo_fields if kept else sch.halo_fields), shifted="x")
-        t2 = time.perf_counter()
-        tm["halo"] += t2 - t1
-        inert = None if sch.inert_kind is None else st["kind"] == sch.inert_kind
-        self.grid = CellGrid(self.domain.lo, radius, st["x"], st["id"], reuse=self.grid, inert=inert)
-        # one slab of the pair sums per thread
-        sch.reach.build(self.nl, self.grid, st, inert, numba.get_num_threads(), self.scratch, sch.stages)
-        tm["neighbours"] += time.perf_counter() - t2
+        return rows is not None or rebalanced or wrapped > 0
 
     def _refresh(self, fields, kind) -> None:
         """A halo refresh of ``fields``: every ghost row, or (a typed exchange) the rows of one

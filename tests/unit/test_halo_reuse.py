@@ -1,5 +1,6 @@
 """Kept halo plans (halo_keeper.HaloKeeper): a plan reaching radius (1 + HALO_SKIN) stays complete
-while no row has moved HALO_SKIN radius, and the driver's bound on that motion holds."""
+while no row has moved HALO_SKIN radius / 2 (the rows stay with their ranks between searches, so
+both rows of a pair move), and the driver's bound on that motion holds."""
 
 import numpy as np
 import pytest
@@ -62,7 +63,7 @@ def test_the_motion_bound_covers_every_row_between_plans(name):
         kept += 1
         moved = max(np.linalg.norm(x[k] - at_plan[i]) for k, i in enumerate(ids.tolist()))
         assert moved <= sim.stepper.halo.moved * (1 + 1e-12), (sim.step, moved, sim.stepper.halo.moved)
-        assert sim.stepper.halo.moved <= HALO_SKIN * sim.stepper.halo.radius
+        assert sim.stepper.halo.moved <= 0.5 * HALO_SKIN * sim.stepper.halo.radius
     assert kept > 60
     if name == "moving_walls":  # and the piston did move: by up to its amplitude, every step a little
         st = sim.state

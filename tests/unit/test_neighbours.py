@@ -154,3 +154,37 @@ def test_a_reused_grid_bins_exactly_as_a_fresh_one():
             assert np.array_equal(getattr(fresh, name), getattr(lent, name)), name
         assert np.array_equal(lent.pos[lent.rows], np.arange(n))
         old = lent
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_a_list_kept_with_a_skin_and_pruned_holds_every_pair_a_new_search_finds(dim):
+    """Verlet list: candidates searched within radius (1 + skin); after every row (ghosts
+    included) has moved up to skin radius / 2, the pruned candidates are exactly the pairs of a
+    new search, in the canonical order of the first search; and the list the build itself gives
+    is the plain search's."""
+    rng = np.random.default_rng(11 + dim)
+    n, n_owned, radius, skin = {2: 1500, 3: 3000}[dim], {2: 1000, 3: 2000}[dim], 0.12, 0.1
+    x = rng.random((n, dim))
+    ids = rng.permutation(n).astype(np.int64)
+    inert = rng.random(n) < 0.2  # walls: their pairs with each other are left out, kept or not
+    grid = CellGrid(np.zeros(dim), radius * (1 + skin), x, ids, inert=inert)
+    kept = NeighbourList().build(grid, x, n_owned, radius=radius, inert=inert, skin=skin)
+    plain = NeighbourList().build(CellGrid(np.zeros(dim), radius, x, ids, inert=inert), x, n_owned,
+                                  radius=radius, inert=inert)
+
+    def pairs(nl):  # unordered: which row of a pair holds it follows the cells' size
+        return {tuple(sorted((int(ids[nl.order[q]]), int(ids[j])))) for q in range(len(nl.order))
+                for j in nl.nbr[nl.start[q]:nl.start[q + 1]]}
+
+    assert pairs(kept) == pairs(plain) and kept.cand.shape[0] > 1.1 * kept.pairs
+    step = rng.normal(size=(n, dim))
+    moved = x + step / np.linalg.norm(step, axis=1)[:, None] * (0.5 * skin * radius) * rng.random((n, 1))
+    kept.prune(moved)
+    fresh = NeighbourList().build(CellGrid(np.zeros(dim), radius, moved, ids, inert=inert), moved, n_owned,
+                                  radius=radius, inert=inert)
+    assert pairs(kept) == pairs(fresh) and kept.pairs > 5 * n
+    for q in range(len(kept.order)):  # each row's partners in the first search's canonical order
+        part = kept.nbr[kept.start[q]:kept.start[q + 1]]
+        assert np.all(np.diff(kept.pos[part].astype(np.int64)) > 0), q
+    with pytest.raises(ValueError, match="fixed radius"):
+        NeighbourList().build(grid, x, n_owned, h=np.full(n, 0.06), kappa=2.0, skin=skin)
