@@ -1,7 +1,7 @@
 """This tree against another revision, side by side in one run: bitwise results and throughput.
 
     .venv/bin/python benchmarks/against.py REV --bitwise [--steps 120] [--cases a,b,...]
-    .venv/bin/python benchmarks/against.py REV --throughput [--rounds 3] [-- throughput.py args]
+    .venv/bin/python benchmarks/against.py REV --throughput [--rounds 3] [--this-script] [-- throughput.py args]
 
 REV (a commit, a branch: ``main``, ``HEAD~1``) is exported with ``git archive`` and installed
 apart (``pip install --no-deps --no-build-isolation -t``) into a temporary folder; each measured
@@ -97,14 +97,15 @@ def bitwise(site: Path, tmp: Path, steps: int, cases: list[str]) -> int:
     return 0 if same == len(cases) else 1
 
 
-def throughput(site: Path, tmp: Path, rounds: int, extra: list[str]) -> int:
+def throughput(site: Path, tmp: Path, rounds: int, extra: list[str], this_script: bool = False) -> int:
     best = {"this": 0.0, "rev": 0.0}
     stages = {"this": {}, "rev": {}}  # each stage's least time per step over the rounds
     for r in range(rounds):
         for label, where, cache in (("this", "", ROOT / ".numba_cache"), ("rev", str(site), tmp / "cache")):
             out = tmp / f"tp_{label}_{r}.json"
-            # each tree's own benchmark script: it may use what only its own package has
-            tree = ROOT if label == "this" else site.parent / "src"
+            # each tree's own benchmark script: it may use what only its own package has (or
+            # this tree's for both, --this-script, for options the revision's script lacks)
+            tree = ROOT if label == "this" or this_script else site.parent / "src"
             run_under(where, str(tree / "benchmarks" / "throughput.py"), *extra, "--json", str(out),
                       cache=str(cache))
             rows = json.loads(out.read_text())
@@ -131,6 +132,7 @@ def main(argv=None) -> int:
     p.add_argument("--steps", type=int, default=120)
     p.add_argument("--cases", help="comma-separated bundled cases (default: all)")
     p.add_argument("--rounds", type=int, default=3)
+    p.add_argument("--this-script", action="store_true", help="this tree's throughput.py under both packages")
     a, extra = p.parse_known_args(argv)
     extra = [e for e in extra if e != "--"]
     from sph_mpi.cases import bundled_cases
@@ -142,7 +144,7 @@ def main(argv=None) -> int:
         if a.bitwise:
             rc |= bitwise(site, tmp, a.steps, a.cases.split(",") if a.cases else bundled_cases())
         if a.throughput:
-            rc |= throughput(site, tmp, a.rounds, extra)
+            rc |= throughput(site, tmp, a.rounds, extra, a.this_script)
         return rc
 
 

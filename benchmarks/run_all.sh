@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerate every measured result in benchmarks/results/ (about 15 minutes on 2 cores, and the report its 10).
+# Regenerate every measured result in benchmarks/results/ (about 35 minutes on 2 cores, and the report its 10).
 # Each file starts with the command that produced it. Runs one benchmark at a time, so that
 # they do not disturb each other's timings. PySPH must be installed first:
 #   .venv/bin/python benchmarks/vs_pysph.py --install
@@ -17,6 +17,12 @@ record() {  # record FILE COMMAND...: the command, then its output
 date -u > "$R/when.txt"; grep -m1 "model name" /proc/cpuinfo >> "$R/when.txt"; nproc >> "$R/when.txt"
 record "$R/throughput_2d.md" $py benchmarks/throughput.py --resolutions 50,100,142,200 --steps 60 --repeats 3
 record "$R/throughput_3d.md" $py benchmarks/throughput.py --case dam_break_3d --resolutions 10,16,24,47 --steps 30 --repeats 2
+record "$R/throughput_2d_surge.md" $py benchmarks/throughput.py --resolutions 50,142 --steps 60 --repeats 2 --after 0.2
+# neighbour lists kept over steps, against the last commit that searched every step (a surge at t = 0.2 s in 2D)
+record "$R/kept_lists_2d.md" $py benchmarks/against.py 5839121 --throughput --this-script --rounds 2 -- \
+    --resolutions 142 --steps 60 --repeats 2 --after 0.2
+record "$R/kept_lists_3d.md" $py benchmarks/against.py 5839121 --throughput --this-script --rounds 1 -- \
+    --case dam_break_3d --resolutions 47 --steps 20 --repeats 2
 record "$R/memory.md" $py benchmarks/memory.py --resolutions 100,250
 record "$R/memory_no_backup.md" $py benchmarks/memory.py --resolutions 100,250 --set watchdog.backup_every=null
 record "$R/memory_3d.md" $py benchmarks/memory.py --case dam_break_3d --resolutions 16,28

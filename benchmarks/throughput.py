@@ -5,7 +5,9 @@
     mpirun -n 2 .venv/bin/python benchmarks/throughput.py ...     (per-rank figures, summed)
 
 Each repeat runs ``--steps`` steps on an already flowing state (a warm-up run first settles
-the flow and loads numba's cache, so compilation never counts), timed per stage. The best
+the flow and loads numba's cache, so compilation never counts), timed per stage. ``--after T``
+first runs the flow to simulated time T: a neighbour list kept over steps is searched more often
+where the flow is fast (a dam break's surge), and each row reports its searches per step. The best
 repeat is reported: on a shared machine the minimum is the figure least disturbed by others.
 Not a test: nothing here asserts on time.
 """
@@ -26,25 +28,32 @@ from sph_mpi.driver import Simulation
 from sph_mpi.physics.pairs import PAIR_WALKS
 
 
-def measure(case_name, resolution, steps, repeats, sets, warmup=300, threads=1, comm=MPI.COMM_WORLD):
+def _searches(sim) -> int:
+    """Neighbour searches so far (a revision without kept lists searches every step: -1)."""
+    return getattr(sim.stepper.nl, "builds", -1)
+
+
+def measure(case_name, resolution, steps, repeats, sets, warmup=300, threads=1, comm=MPI.COMM_WORLD, after=0.0):
     numba.set_num_threads(threads)
     case = load_case(case_name, [f"resolution={resolution}", "output.every=null", *sets])
     sim = Simulation(case, comm, None)
     t0 = time.perf_counter()
     sim.initialise()
     setup = time.perf_counter() - t0
+    while sim.t < after:
+        sim.run(max_steps=100)
     sim.run(max_steps=warmup)
     best = None
     for _ in range(repeats):
         sim.timers.clear()
         comm.Barrier()
-        t = time.perf_counter()
+        t, searched = time.perf_counter(), _searches(sim)
         sim.run(max_steps=steps)
         comm.Barrier()
         elapsed = time.perf_counter() - t
         if best is None or elapsed < best[0]:
-            best = (elapsed, dict(sim.timers))
-    elapsed, timers = best
+            best = (elapsed, dict(sim.timers), (_searches(sim) - searched) / steps if searched >= 0 else 1.0)
+    elapsed, timers, searches = best
     n_total = sum(sim.counts.values())
     per_stage = {k: comm.allreduce(v, op=MPI.MAX) / steps for k, v in timers.items() if k != "stepping"}
     pairs = comm.allreduce(sim.stepper.nl.pairs)
@@ -52,7 +61,7 @@ def measure(case_name, resolution, steps, repeats, sets, warmup=300, threads=1, 
     return {
         "case": case_name, "resolution": resolution, "ranks": comm.size, "threads": threads,
         "particles": n_total, "fluid_particles": sim.counts["fluid"], "solid_particles": sim.counts["solid"],
-        "steps": steps,
+        "steps": steps, "time": sim.t, "searches_per_step": searches,
         "seconds_per_step": elapsed / steps,
         "particle_steps_per_second": n_total * steps / elapsed,
         "particle_steps_per_second_per_core": n_total * steps / elapsed / (comm.size * threads),
@@ -79,6 +88,7 @@ def report(r) -> str:
              f"{r['neighbour_pairs_per_second']:.3e} neighbour pairs/s, {r['pairs_per_particle']:.1f} per particle",
              "  pairs/s through each pair kernel: " + ", ".join(
                  f"{k} {v:.3e}" for k, v in sorted(r["stage_pairs_per_second"].items())),
+             f"  at t = {r['time']:.4g} s, {r['searches_per_step']:.2f} neighbour searches per step",
              f"  {1e3 * r['seconds_per_step']:.2f} ms per step; memory: state {r['state_bytes_per_particle']:.0f} "
              f"B/particle, peak RSS {r['peak_rss_bytes_per_particle']:.0f} B/particle; ghosts "
              f"{100 * r['ghost_fraction']:.1f}%"]
@@ -97,11 +107,12 @@ def main(argv=None):
     p.add_argument("--steps", type=int, default=100)
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--threads", type=int, default=1)
+    p.add_argument("--after", type=float, default=0.0, help="run the flow to this simulated time first (s)")
     p.add_argument("--set", action="append", default=[])
     p.add_argument("--json", help="also write the result here")
     a = p.parse_args(argv)
     if a.resolutions:
-        rows = [measure(a.case, int(res), a.steps, a.repeats, a.set, threads=a.threads)
+        rows = [measure(a.case, int(res), a.steps, a.repeats, a.set, threads=a.threads, after=a.after)
                 for res in a.resolutions.split(",")]
         if MPI.COMM_WORLD.rank == 0:
             print(sweep_table(rows))
@@ -109,7 +120,7 @@ def main(argv=None):
                 with open(a.json, "w") as f:
                     json.dump(rows, f, indent=2)
         return 0
-    r = measure(a.case, a.resolution, a.steps, a.repeats, a.set, threads=a.threads)
+    r = measure(a.case, a.resolution, a.steps, a.repeats, a.set, threads=a.threads, after=a.after)
     if MPI.COMM_WORLD.rank == 0:
         print(report(r))
         if a.json:
@@ -131,8 +142,9 @@ def sweep_table(rows) -> str:
     the time per stage group, and then each pair kernel's pairs per second per core."""
     kernels = sorted({k for r in rows for k in r["stage_pairs_per_second"]})
     head = ("| case | resolution | particles | fluid | ranks | particle-steps/s per core | fluid particle-steps/s "
-            "per core | pairs/s per core | ms/step | " + " | ".join(f"{n} ms" for n, _ in STAGES) + " |")
-    lines = [head, "|" + "---|" * (9 + len(STAGES))]
+            "per core | pairs/s per core | t (s) | searches/step | ms/step | "
+            + " | ".join(f"{n} ms" for n, _ in STAGES) + " |")
+    lines = [head, "|" + "---|" * (11 + len(STAGES))]
     for r in rows:
         st = r["stage_seconds_per_step"]
         cores = r["ranks"] * r["threads"]
@@ -140,6 +152,7 @@ def sweep_table(rows) -> str:
         lines.append(f"| {r['case']} | {r['resolution']} | {r['particles']} | {r['fluid_particles']} | {r['ranks']} | "
                      f"{r['particle_steps_per_second_per_core']:.3e} | "
                      f"{r['fluid_particle_steps_per_second'] / cores:.3e} | {r['neighbour_pairs_per_second'] / cores:.3e} | "
+                     f"{r['time']:.3g} | {r['searches_per_step']:.2f} | "
                      f"{1e3 * r['seconds_per_step']:.2f} | " + " | ".join(cells) + " |")
     lines += ["", "Pairs per second per core through each pair kernel (the list's pairs over the kernel's stage time):",
               "", "| resolution | " + " | ".join(kernels) + " |", "|---|" + "---|" * len(kernels)]
