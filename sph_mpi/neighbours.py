@@ -290,8 +290,7 @@ class NeighbourList:
         self.pos = np.zeros(0, ROW)
         self.bounds = np.zeros(2, np.int64)
         self.n_owned = 0
-        self.radius = 0.0
-        self.skin = 0.0
+        self.radius = 0.0  # the pairs' reach under a kept list (what prune keeps)
         self.builds = 0  # searches over cells (the prunes between them are not counted)
         self._full = None
 
@@ -319,7 +318,7 @@ class NeighbourList:
         start, k = self._search(grid, xs, n, flag, reach, h, kappa)
         self.cand_start, self.cand = start, self._search_buf[:k]
         self.order, self.pos, self.n_owned = grid.rows, grid.pos, n_owned
-        self.radius, self.skin = (0.0, 0.0) if h is not None else (float(radius), float(skin))
+        self.radius = 0.0 if h is not None else float(radius)
         self.builds += 1
         if skin:
             self.prune(x)
