@@ -4,6 +4,8 @@ Layout of a snapshot file::
 
     /                       attributes: time, step, dim, ranks, plus free-form metadata
     /particles/<field>      one dataset per field, shape (N,) or (N, k), rows in rank order
+    /<group>/<name>         optional whole datasets, the same on every rank (a replicated
+                            structure's mesh and nodal fields), written once, by rank 0
 
 Writing is collective over a communicator. Each rank contributes its own rows: the row counts
 go through an exclusive scan to give each rank its offset, and each rank writes its hyperslab
@@ -87,13 +89,17 @@ def _prepare(comm, fields: dict[str, np.ndarray]):
     except Exception as exc:  # agreed on below, so no rank is left inside a collective call
         ok, msg = False, str(exc)
     _all_ok(comm, ok, msg)
-    sig = tuple((n, a.dtype.str, a.shape[1:]) for n, a in arrays.items())
-    sigs = comm.allgather(sig)
+    _same_everywhere(comm, tuple((n, a.dtype.str, a.shape[1:]) for n, a in arrays.items()), "fields",
+                     "every rank must write the same field names, dtypes and trailing shapes")
+    return arrays
+
+
+def _same_everywhere(comm, signature: tuple, what: str, rule: str) -> None:
+    """Every rank raises together if some rank's signature differs from rank 0's (the first such rank named)."""
+    sigs = comm.allgather(signature)
     for r, s in enumerate(sigs):
         if s != sigs[0]:
-            raise SnapshotError(f"rank {r} offers fields {s}, rank 0 offers {sigs[0]}: every rank must "
-                                "write the same field names, dtypes and trailing shapes")
-    return arrays
+            raise SnapshotError(f"rank {r} offers {what} {s}, rank 0 offers {sigs[0]}: {rule}")
 
 
 def _offsets(comm, n: int) -> tuple[int, int]:
@@ -116,11 +122,34 @@ def _set_attrs(f: h5py.File, step: int, time: float, dim: int, ranks: int, attrs
         f.attrs[k] = v
 
 
+def _prepare_whole(comm, whole: dict | None) -> dict:
+    """The whole datasets by group, contiguous, with the ranks agreeing on their names and shapes
+    (each rank holds all of them: only rank 0's are written)."""
+    ok, msg, groups = True, "", {}
+    try:
+        for group, datasets in (whole or {}).items():
+            if not group or "/" in group or group == PARTICLES:
+                raise SnapshotError(f"bad group name {group!r}")
+            groups[group] = {}
+            for name, a in datasets.items():
+                if not name or "/" in name:
+                    raise SnapshotError(f"bad dataset name {group}/{name!r}")
+                groups[group][name] = np.ascontiguousarray(a)
+    except Exception as exc:  # agreed on below, as for the rows
+        ok, msg = False, str(exc)
+    _all_ok(comm, ok, msg)
+    _same_everywhere(comm, tuple((g, n, a.dtype.str, a.shape) for g, d in groups.items() for n, a in d.items()),
+                     "whole datasets", "they must be one replica, alike on every rank")
+    return groups
+
+
 def write_snapshot(comm, path: str | os.PathLike, fields: dict[str, np.ndarray], *, step: int,
-                   time: float, dim: int, attrs: dict | None = None) -> str:
+                   time: float, dim: int, attrs: dict | None = None, whole: dict | None = None) -> str:
     """Write one snapshot collectively; every rank of ``comm`` must call this.
 
-    ``fields`` maps a name to this rank's rows (shape (n,) or (n, k); n may be 0). Returns the
+    ``fields`` maps a name to this rank's rows (shape (n,) or (n, k); n may be 0). ``whole``
+    maps a group name to datasets every rank holds alike (a replicated mesh: ``{"structure":
+    {"position": ..., "elements": ...}}``), written once into ``/<group>/<name>``. Returns the
     final path. Raises :class:`SnapshotError` on every rank if the input is inconsistent; in that
     case nothing is left under the final name.
     """
@@ -129,6 +158,7 @@ def write_snapshot(comm, path: str | os.PathLike, fields: dict[str, np.ndarray],
         raise SnapshotError(f"snapshot name must end in .h5: {path}")
     tmp = path + TMP_SUFFIX
     arrays = _prepare(comm, fields)
+    groups = _prepare_whole(comm, whole)
     n = {a.shape[0] for a in arrays.values()}
     _all_ok(comm, len(n) <= 1, f"fields have different row counts {sorted(n)}")
     nloc = n.pop() if n else 0
@@ -140,7 +170,7 @@ def write_snapshot(comm, path: str | os.PathLike, fields: dict[str, np.ndarray],
         _announce_serial(comm)
         writer = _write_serial
     try:
-        writer(comm, tmp, arrays, off, total, step, time, dim, attrs)
+        writer(comm, tmp, arrays, off, total, step, time, dim, attrs, groups)
     except BaseException as exc:
         if comm.size > 1 or writer is _write_mpio:
             _abort_inside_collective(comm, path, exc)
@@ -193,7 +223,7 @@ def _abort_inside_collective(comm, path: str, exc: BaseException) -> None:
     comm.Abort(1)
 
 
-def _write_mpio(comm, tmp, arrays, off, total, step, time, dim, attrs) -> None:
+def _write_mpio(comm, tmp, arrays, off, total, step, time, dim, attrs, groups) -> None:
     # Not a `with` block: on an error its exit would close the file, a collective call that the
     # other ranks (still in the write) never join. The caller aborts the job before any close.
     f = h5py.File(tmp, "w", driver="mpio", comm=comm)
@@ -203,16 +233,25 @@ def _write_mpio(comm, tmp, arrays, off, total, step, time, dim, attrs) -> None:
         # dataset creation is collective: every rank creates every dataset, same arguments
         d = g.create_dataset(name, shape=(total,) + a.shape[1:], dtype=a.dtype)
         _rows_io(d, off, a, write=True, collective=True)
+    for group, datasets in groups.items():
+        g = f.create_group(group)
+        for name, a in datasets.items():  # rank 0 writes the whole array, the others nothing
+            d = g.create_dataset(name, shape=a.shape, dtype=a.dtype)
+            _rows_io(d, 0, a if comm.rank == 0 else a[:0], write=True, collective=True)
     f.close()
 
 
-def _write_serial(comm, tmp, arrays, off, total, step, time, dim, attrs) -> None:
+def _write_serial(comm, tmp, arrays, off, total, step, time, dim, attrs, groups) -> None:
     if comm.rank == 0:
         with h5py.File(tmp, "w") as f:
             _set_attrs(f, step, time, dim, comm.size, attrs)
             g = f.create_group(PARTICLES)
             for name, a in arrays.items():
                 g.create_dataset(name, shape=(total,) + a.shape[1:], dtype=a.dtype)
+            for group, datasets in groups.items():
+                g = f.create_group(group)
+                for name, a in datasets.items():
+                    g.create_dataset(name, data=a)
     for r in range(comm.size):
         comm.Barrier()
         if comm.rank == r and any(a.shape[0] for a in arrays.values()):
@@ -230,6 +269,7 @@ class Snapshot:
     attrs: dict = field(default_factory=dict)
     total: int = 0          # rows in the whole file
     offset: int = 0         # index of this caller's first row in the file
+    whole: dict = field(default_factory=dict)  # group -> name -> array: the whole datasets, read by every caller
 
     @property
     def time(self) -> float:
@@ -289,4 +329,6 @@ def read_snapshot(path: str | os.PathLike, comm=None, fields=None) -> Snapshot:
             out[n] = np.empty((stop - start,) + d.shape[1:], dtype=d.dtype)
             _rows_io(d, start, out[n], write=False, collective=use_mpio)
         attrs = {k: _decode(v) for k, v in f.attrs.items()}
-    return Snapshot(fields=out, attrs=attrs, total=total, offset=start)
+        whole = {gname: {n: d[()] for n, d in grp.items()} for gname, grp in f.items()
+                 if gname != PARTICLES and isinstance(grp, h5py.Group)}
+    return Snapshot(fields=out, attrs=attrs, total=total, offset=start, whole=whole)

@@ -6,6 +6,11 @@ Scalar; Vector for (N, dim) data; Tensor6 for a symmetric tensor, (N, 6) in 3D (
 XDMF's order xx, xy, xz, yy, yz, zz) and (N, 3) in 2D (xx, xy, yy, joined with zeros into
 the Tensor6 layout, which is the form ParaView reads). 1D positions are padded to XY with a
 zero ordinate.
+A snapshot with whole datasets of a mesh (``/<group>/position``, ``/<group>/elements`` and
+nodal fields, :func:`sph_mpi.io.snapshot.write_snapshot`) is a spatial collection of grids:
+the particles and the mesh, its elements of the topology their node count names (Q9:
+``Quadrilateral_9``, whose node order is Gmsh's and VTK's), each other dataset of the group an
+attribute on its nodes.
 The file is rewritten whole (temporary name, then rename) each time a snapshot is added, so a
 reader never sees half of it.
 
@@ -31,13 +36,20 @@ class SnapshotEntry:
     step: int
     rows: int
     datasets: dict = field(default_factory=dict)   # name -> (trailing shape tuple, numpy dtype str)
+    meshes: dict = field(default_factory=dict)     # group -> name -> (whole shape tuple, numpy dtype str)
 
 
-def _data_item(file, name, rows, trailing, dtype):
+# XDMF 2's topology of an element by its dimension and node count
+TOPOLOGY = {(2, 3): "Triangle", (2, 4): "Quadrilateral", (2, 6): "Triangle_6", (2, 8): "Quadrilateral_8",
+            (2, 9): "Quadrilateral_9", (3, 4): "Tetrahedron", (3, 8): "Hexahedron", (3, 10): "Tetrahedron_10",
+            (3, 20): "Hexahedron_20", (3, 27): "Hexahedron_27"}
+
+
+def _data_item(file, name, rows, trailing, dtype, group="particles"):
     kind, size = dtype[1], int(dtype[2:])
     dims = " ".join(str(d) for d in (rows, *trailing))
     return (f'<DataItem Dimensions="{dims}" NumberType="{_NUMBER.get(kind, "Float")}" Precision="{size}" '
-            f'Format="HDF">{file}:/particles/{name}</DataItem>')
+            f'Format="HDF">{file}:/{group}/{name}</DataItem>')
 
 
 def _column(item: str, rows: int, c: int) -> str:
@@ -56,33 +68,64 @@ def _tensor6_from_2d(item: str, rows: int) -> str:
             f'{xx}{xy}{zero}{yy}{zero}{zero}</DataItem>')
 
 
+def _attribute(name: str, item: str, rows: int, shape: tuple, dim: int) -> str:
+    if dim == 3 and shape == (6,):  # a symmetric tensor: xx, xy, xz, yy, yz, zz is XDMF's own order
+        return f'<Attribute Name="{name}" AttributeType="Tensor6" Center="Node">{item}</Attribute>'
+    if dim == 2 and shape == (3,):  # xx, xy, yy: padded to Tensor6 with zero z components
+        return (f'<Attribute Name="{name}" AttributeType="Tensor6" Center="Node">'
+                f'{_tensor6_from_2d(item, rows)}</Attribute>')
+    kind = "Vector" if shape == (dim,) and dim > 1 else "Scalar"
+    return f'<Attribute Name="{name}" AttributeType="{kind}" Center="Node">{item}</Attribute>'
+
+
+def _particles(e: SnapshotEntry, dim: int, name: str) -> list[str]:
+    pos_shape, pos_dtype = e.datasets["position"]
+    out = [f'<Grid Name={quoteattr(name)} GridType="Uniform">']
+    out.append(f'<Topology TopologyType="Polyvertex" NumberOfElements="{e.rows}" NodesPerElement="1"/>')
+    pos = _data_item(e.file, "position", e.rows, pos_shape, pos_dtype)
+    if dim == 1:
+        out.append('<Geometry GeometryType="XY"><DataItem ItemType="Function" Function="JOIN($0, 0*$0)" '
+                   f'Dimensions="{e.rows} 2">{pos}</DataItem></Geometry>')
+    else:
+        out.append(f'<Geometry GeometryType="{"XY" if dim == 2 else "XYZ"}">{pos}</Geometry>')
+    for field_name, (shape, dtype) in e.datasets.items():
+        if field_name != "position":
+            out.append(_attribute(field_name, _data_item(e.file, field_name, e.rows, shape, dtype), e.rows, shape, dim))
+    return out + ["</Grid>"]
+
+
+def _mesh(e: SnapshotEntry, group: str, dim: int) -> list[str]:
+    datasets = e.meshes[group]
+    (nodes, _), pos_dtype = datasets["position"]
+    (cells, per_cell), cell_dtype = datasets["elements"]
+    topology = TOPOLOGY[(dim, per_cell)]
+    out = [f'<Grid Name={quoteattr(group)} GridType="Uniform">',
+           f'<Topology TopologyType="{topology}" NumberOfElements="{cells}" NodesPerElement="{per_cell}">'
+           f'{_data_item(e.file, "elements", cells, (per_cell,), cell_dtype, group)}</Topology>',
+           f'<Geometry GeometryType="{"XY" if dim == 2 else "XYZ"}">'
+           f'{_data_item(e.file, "position", nodes, (dim,), pos_dtype, group)}</Geometry>']
+    for name, (shape, dtype) in datasets.items():
+        if name not in ("position", "elements"):
+            item = _data_item(e.file, name, nodes, shape[1:], dtype, group)
+            out.append(_attribute(name, item, nodes, shape[1:], dim))
+    return out + ["</Grid>"]
+
+
 def render(entries: list[SnapshotEntry], dim: int) -> str:
     out = ['<?xml version="1.0" ?>', '<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>', '<Xdmf Version="2.0">', "<Domain>",
            '<Grid Name="particles" GridType="Collection" CollectionType="Temporal">']
     for e in entries:
-        pos_shape, pos_dtype = e.datasets["position"]
-        out.append(f'<Grid Name={quoteattr(f"step {e.step}")} GridType="Uniform">')
-        out.append(f'<Time Value="{e.time!r}"/>')
-        out.append(f'<Topology TopologyType="Polyvertex" NumberOfElements="{e.rows}" NodesPerElement="1"/>')
-        pos = _data_item(e.file, "position", e.rows, pos_shape, pos_dtype)
-        if dim == 1:
-            out.append('<Geometry GeometryType="XY"><DataItem ItemType="Function" Function="JOIN($0, 0*$0)" '
-                       f'Dimensions="{e.rows} 2">{pos}</DataItem></Geometry>')
+        step = f"step {e.step}"
+        if e.meshes:  # the particles and each mesh, one spatial collection at this time
+            out.append(f'<Grid Name={quoteattr(step)} GridType="Collection" CollectionType="Spatial">')
+            out.append(f'<Time Value="{e.time!r}"/>')
+            out += _particles(e, dim, "particles")
+            for group in e.meshes:
+                out += _mesh(e, group, dim)
+            out.append("</Grid>")
         else:
-            out.append(f'<Geometry GeometryType="{"XY" if dim == 2 else "XYZ"}">{pos}</Geometry>')
-        for name, (shape, dtype) in e.datasets.items():
-            if name == "position":
-                continue
-            item = _data_item(e.file, name, e.rows, shape, dtype)
-            if dim == 3 and shape == (6,):  # a symmetric tensor: xx, xy, xz, yy, yz, zz is XDMF's own order
-                out.append(f'<Attribute Name="{name}" AttributeType="Tensor6" Center="Node">{item}</Attribute>')
-            elif dim == 2 and shape == (3,):  # xx, xy, yy: padded to Tensor6 with zero z components
-                out.append(f'<Attribute Name="{name}" AttributeType="Tensor6" Center="Node">'
-                           f'{_tensor6_from_2d(item, e.rows)}</Attribute>')
-            else:
-                kind = "Vector" if shape == (dim,) and dim > 1 else "Scalar"
-                out.append(f'<Attribute Name="{name}" AttributeType="{kind}" Center="Node">{item}</Attribute>')
-        out.append("</Grid>")
+            grid = _particles(e, dim, step)
+            out += [grid[0], f'<Time Value="{e.time!r}"/>'] + grid[1:]
     out += ["</Grid>", "</Domain>", "</Xdmf>", ""]
     return "\n".join(out)
 

@@ -181,6 +181,14 @@ class CoupledStructure:
         return {"structure_x": s.x, "structure_v": s.v, "structure_a": s.a, "structure_f_ext": s.f_ext,
                 "structure_t": np.array([s.t])}
 
+    def mesh_state(self) -> dict:
+        """The structure in a snapshot, as a mesh: its nodes where they are, the Q9 elements (Gmsh's
+        and VTK's node order), and per node the displacement x - X, the velocity and the fluid's
+        force on it (N per metre in 2D: the load the structure was stepped under)."""
+        s = self.structure
+        return {"structure": {"position": s.x, "elements": s.mesh.elements, "displacement": s.x - s.X,
+                              "velocity": s.v, "fluid_force": s.f_ext}}
+
     def restore_checkpoint(self, saved: dict) -> None:
         s = self.structure
         for name in ("x", "v", "a", "f_ext"):

@@ -230,8 +230,9 @@ class Simulation:
         return path
 
     def write_snapshot(self) -> str:
+        moving = self.scheme.moving  # a coupled structure's mesh goes with the particles
         return self._timed_output(self.folder.write_snapshot, self._datasets(self.output_fields), self.step, self.t,
-                                  sum(self.counts.values()))
+                                  sum(self.counts.values()), moving.mesh_state() if moving is not None else {})
 
     def write_checkpoint(self) -> str:
         """Every conserved field and the integrator state; the oldest beyond ``checkpoints_kept`` go."""

@@ -89,6 +89,10 @@ class PrescribedMotion:
     def restore_checkpoint(self, saved: dict) -> None:
         """Nothing to restore (:meth:`checkpoint_state`)."""
 
+    def mesh_state(self) -> dict:
+        """No mesh: the body is its particles."""
+        return {}
+
     def place(self, x0: np.ndarray, t: float):
         """Positions, velocities and accelerations of rows whose positions at t = 0 are x0."""
         (d, d1, d2), (th, w, w1) = self.state(t)
@@ -140,6 +144,11 @@ class MovingWalls:
     def restore_checkpoint(self, saved: dict) -> None:
         for m in self.motions:
             m.restore_checkpoint(saved)
+
+    def mesh_state(self) -> dict:
+        """What a snapshot shows of the bodies beyond their rows: a coupled structure's mesh (group ->
+        whole datasets, :func:`sph_mpi.io.snapshot.write_snapshot`)."""
+        return {k: v for m in self.motions for k, v in m.mesh_state().items()}
 
     def describe(self) -> str:
         kinds = ", ".join(f"body {k}: {m.describe()}" for k, m in enumerate(self.motions, start=1))

@@ -20,6 +20,11 @@ from .io.xdmf import SnapshotEntry, write_xdmf
 from .probes import BudgetProbe, build_probes
 
 
+def _shapes(meshes: dict) -> dict:
+    """What the XDMF needs of a snapshot's meshes: group -> name -> (shape, dtype)."""
+    return {g: {k: (a.shape, a.dtype.str) for k, a in d.items()} for g, d in meshes.items()}
+
+
 class RunFolder:
     """The files of one run in ``path``; every method is collective over ``comm``."""
 
@@ -64,14 +69,15 @@ class RunFolder:
         if problem is not None:
             raise CaseError(problem)
 
-    def write_snapshot(self, fields: dict, step: int, t: float, rows: int) -> str:
-        """snapshot_NNNNNN.h5 of ``fields`` (this rank's rows; ``rows`` in all), and the series."""
+    def write_snapshot(self, fields: dict, step: int, t: float, rows: int, meshes: dict | None = None) -> str:
+        """snapshot_NNNNNN.h5 of ``fields`` (this rank's rows; ``rows`` in all) and ``meshes`` (group ->
+        whole datasets, the same on every rank: a coupled structure), and the series."""
         path = self.path / f"snapshot_{step:06d}.h5"
         write_snapshot(self.comm, path, fields, step=step, time=t, dim=self.case["dim"],
-                       attrs={"case": dump_case(self.case)})
+                       attrs={"case": dump_case(self.case)}, whole=meshes)
         self.snapshots.append(str(path))
         entry = SnapshotEntry(os.path.basename(path), t, step, rows,
-                              {k: (a.shape[1:], a.dtype.str) for k, a in fields.items()})
+                              {k: (a.shape[1:], a.dtype.str) for k, a in fields.items()}, _shapes(meshes or {}))
         self.series = [e for e in self.series if e.step != step] + [entry]
         if self.comm.rank == 0:
             write_xdmf(self.path / "snapshots.xdmf", self.series, self.case["dim"])
@@ -86,7 +92,8 @@ class RunFolder:
                     continue  # written after the checkpoint: the continued run writes it again
                 s = read_snapshot(fn)
                 entries.append(SnapshotEntry(fn.name, s.time, s.step, s.total,
-                                             {k: (a.shape[1:], a.dtype.str) for k, a in s.fields.items()}))
+                                             {k: (a.shape[1:], a.dtype.str) for k, a in s.fields.items()},
+                                             _shapes(s.whole)))
         self.series = self.comm.bcast(entries)
         self.snapshots = [str(self.path / e.file) for e in self.series]
         if self.comm.rank == 0 and self.series:

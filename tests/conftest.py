@@ -70,3 +70,16 @@ def run_script(nranks: int, script: str, *args, **kw) -> MPIResult:
 def run_cli(nranks: int, *args, **kw) -> MPIResult:
     """``mpirun -n N sph-mpi ARGS...`` (through ``python -m sph_mpi``)."""
     return run_mpi(nranks, ["-m", "sph_mpi", *args], **kw)
+
+
+def vtk_xdmf_output(xdmf, t: float):
+    """What VTK's XDMF reader (the one ParaView uses) makes of ``xdmf`` at time t."""
+    from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline
+    from vtkmodules.vtkIOXdmf2 import vtkXdmfReader
+
+    reader = vtkXdmfReader()
+    reader.SetFileName(str(xdmf))
+    reader.UpdateInformation()
+    reader.GetOutputInformation(0).Set(vtkStreamingDemandDrivenPipeline.UPDATE_TIME_STEP(), t)
+    reader.Update()
+    return reader.GetOutputDataObject(0)

@@ -33,7 +33,7 @@ def test_read_whole_file_on_one_process(tmp_path):
     assert s.fields["position"].shape == (6, 3)
 
 
-@pytest.mark.parametrize("ranks,how", [(2, "dtype"), (2, "raise"), (1, "raise")])
+@pytest.mark.parametrize("ranks,how", [(2, "dtype"), (2, "whole"), (2, "raise"), (1, "raise")])
 def test_failing_rank_leaves_no_final_file(tmp_path, ranks, how):
     r = run_script(ranks, "snapshot_fail.py", tmp_path, how, check=False, timeout=60)
     assert r.returncode != 0

@@ -5,13 +5,13 @@ test_decomposition.py and test_snapshot_io.py; here the strain-rate diagnostic c
 
 import numpy as np
 import pytest
-from conftest import run_cli
+from conftest import run_cli, vtk_xdmf_output
 
 from sph_mpi.fields import tensor_components, tensor_index, tensor_labels
 from sph_mpi.io import read_snapshot
 
 pytestmark = pytest.mark.mpi
-vtk = pytest.importorskip("vtkmodules.vtkIOXdmf2", reason="VTK is a test dependency (make env installs it)")
+pytest.importorskip("vtkmodules.vtkIOXdmf2", reason="VTK is a test dependency (make env installs it)")
 
 
 def test_tensor_layout_is_the_upper_triangle_row_by_row():
@@ -25,14 +25,8 @@ def test_tensor_layout_is_the_upper_triangle_row_by_row():
 
 def _vtk_point_data(xdmf, t):
     from vtkmodules.util.numpy_support import vtk_to_numpy
-    from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline
 
-    reader = vtk.vtkXdmfReader()
-    reader.SetFileName(str(xdmf))
-    reader.UpdateInformation()
-    reader.GetOutputInformation(0).Set(vtkStreamingDemandDrivenPipeline.UPDATE_TIME_STEP(), t)
-    reader.Update()
-    pd = reader.GetOutputDataObject(0).GetPointData()
+    pd = vtk_xdmf_output(xdmf, t).GetPointData()
     return {pd.GetArray(i).GetName(): vtk_to_numpy(pd.GetArray(i)) for i in range(pd.GetNumberOfArrays())}
 
 

@@ -2,6 +2,7 @@
 
 argv: DIR HOW
   dtype   rank 1 offers a field with another dtype (caught before any collective call)
+  whole   rank 1 offers a whole dataset of another shape: the ranks are not one replica
   raise   the last rank raises inside the collective write, after the file is open (as a full
           disk does; on one rank too)
 """
@@ -28,4 +29,5 @@ if how == "raise" and comm.rank == comm.size - 1:
         raise RuntimeError("injected failure in the middle of a write")
 
     snap._rows_io = failing
-snap.write_snapshot(comm, f"{d}/snap.h5", fields, step=0, time=0.0, dim=1)
+whole = {"mesh": {"position": np.zeros((3 if how == "whole" and comm.rank == 1 else 2, 1))}}
+snap.write_snapshot(comm, f"{d}/snap.h5", fields, step=0, time=0.0, dim=1, whole=whole)

@@ -22,6 +22,12 @@ def expected(ids):
     return pos, (ids % 7).astype(np.int8)
 
 
+def mesh():
+    """Whole datasets every rank holds alike (a replicated structure): written once, read by all."""
+    nodes = np.stack([np.linspace(0.0, 1.0, 15), np.linspace(0.0, 0.2, 15)], axis=1)
+    return {"position": nodes, "elements": np.arange(18, dtype=np.int64).reshape(2, 9) % 15, "velocity": -nodes}
+
+
 def stress(ids):
     """A symmetric 3D tensor per row, stored as xx, xy, xz, yy, yz, zz."""
     return np.stack([ids * (k + 1.0) for k in range(6)], axis=1)
@@ -33,7 +39,7 @@ if mode == "write":
     ids = np.arange(start, start + counts[comm.rank], dtype=np.int64)
     pos, kind = expected(ids)
     write_snapshot(comm, f"{d}/snap.h5", {"id": ids, "position": pos, "kind": kind, "stress": stress(ids)},
-                   step=17, time=0.125, dim=3, attrs={"case": "name: demo\nx: [1, 2]\n"})
+                   step=17, time=0.125, dim=3, attrs={"case": "name: demo\nx: [1, 2]\n"}, whole={"mesh": mesh()})
 elif mode == "read":
     s = read_snapshot(f"{d}/snap.h5", comm=comm)
     ids = s.fields["id"]
@@ -43,6 +49,9 @@ elif mode == "read":
     assert np.array_equal(s.fields["stress"], stress(ids)), "a symmetric 3D tensor (6 components) differs"
     assert s.step == 17 and s.time == 0.125 and s.dim == 3, s.attrs
     assert s.attrs["case"] == "name: demo\nx: [1, 2]\n"
+    assert list(s.whole) == ["mesh"] and sorted(s.whole["mesh"]) == sorted(mesh()), s.whole
+    for name, a in mesh().items():
+        assert np.array_equal(s.whole["mesh"][name], a) and s.whole["mesh"][name].dtype == a.dtype, name
     got = comm.gather(ids, root=0)
     if comm.rank == 0:
         allids = np.concatenate(got)
