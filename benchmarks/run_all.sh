@@ -27,6 +27,8 @@ record "$R/memory.md" $py benchmarks/memory.py --resolutions 100,250
 record "$R/memory_no_backup.md" $py benchmarks/memory.py --resolutions 100,250 --set watchdog.backup_every=null
 record "$R/memory_3d.md" $py benchmarks/memory.py --case dam_break_3d --resolutions 16,28
 record "$R/scaling_2cores.md" $py benchmarks/scaling.py --ranks 1,2 --rounds 3 --steps 100 --ceiling
+# one rank with two numba threads beside two ranks, against the ceiling of two independent copies
+record "$R/threads_2cores.md" $py benchmarks/scaling.py --layouts 1x1,1x2,2x1 --rounds 5 --steps 100 --ceiling
 record "$R/scaling_2cores_87k.md" $py benchmarks/scaling.py --ranks 1,2 --rounds 3 --steps 60 --resolution 200 --ceiling
 record "$R/io_bandwidth.md" mpirun -n 2 $py benchmarks/io_bandwidth.py
 if [ -x .venv-pysph/bin/python ]; then

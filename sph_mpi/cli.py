@@ -98,7 +98,14 @@ def run_main(argv) -> int:
 
     if args.threads < 1:
         raise CaseError(f"--threads must be >= 1, not {args.threads}")
-    numba.set_num_threads(min(args.threads, numba.config.NUMBA_NUM_THREADS))
+    threads = min(args.threads, numba.config.NUMBA_NUM_THREADS)
+    if threads < args.threads:  # never fewer threads than asked for without a word
+        from .log import get_logger
+
+        get_logger("cli").warning("--threads %d: this rank may run on %d core(s) only (its CPU affinity; under "
+                                  "mpirun give each rank its cores: --map-by slot:PE=%d, or --bind-to none): "
+                                  "running %d thread(s)", args.threads, threads, args.threads, threads)
+    numba.set_num_threads(threads)
     if args.steps is not None and args.steps < 0:
         raise CaseError(f"--steps must be >= 0, not {args.steps}")
 

@@ -66,24 +66,21 @@ def drift(x, v, kind, n, dt):
     return np.sqrt(v2max) * dt
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def max_speed_and_acceleration(v, a, kind, n):
-    """(max |v|, max |a|) over integrated rows."""
+    """(max |v|, max |a|) over integrated rows (over the threads: a max is the same however they split)."""
     vmax2 = 0.0
     amax2 = 0.0
     dim = v.shape[1]
-    for i in range(n):
-        if not integrated(kind[i]):
-            continue
+    for i in prange(n):
         v2 = 0.0
         a2 = 0.0
-        for d in range(dim):
-            v2 += v[i, d] * v[i, d]
-            a2 += a[i, d] * a[i, d]
-        if v2 > vmax2:
-            vmax2 = v2
-        if a2 > amax2:
-            amax2 = a2
+        if integrated(kind[i]):
+            for d in range(dim):
+                v2 += v[i, d] * v[i, d]
+                a2 += a[i, d] * a[i, d]
+        vmax2 = max(vmax2, v2 if v2 >= 0.0 else 0.0)  # a NaN row is left out (the watchdog names it)
+        amax2 = max(amax2, a2 if a2 >= 0.0 else 0.0)
     return np.sqrt(vmax2), np.sqrt(amax2)
 
 

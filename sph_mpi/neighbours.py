@@ -17,7 +17,7 @@ few computations that need all of a row's neighbours at once.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import get_num_threads, njit, prange
 
 from .cells import _INT32_MAX, REACH, ROW, CellGrid
 from .scratch import Scratch
@@ -144,30 +144,49 @@ _half_variable = by_dimension(_half_variable_body, _variable_variant, 1)
 
 
 @njit(inline="always")
-def _prune_body(x, dim, order, cand_start, cand, radius, start, nbr):
+def _prune_body(x, dim, order, cand_start, cand, radius, start, nbr, chunks):
     """The pairs of the candidate list still within ``radius`` at the positions ``x``, in the
-    candidates' order, into start[0:n+1] and nbr; returns their number. A subset of a half list
-    in canonical order is one too, and keeps its slabs valid."""
+    candidates' order, into start[0:n+1] and nbr (room for every candidate); returns their
+    number. A subset of a half list in canonical order is one too, and keeps its slabs valid.
+
+    Each of ``chunks`` runs of positions (one per thread) keeps its pairs where its candidates
+    begin (a run's pairs are no more than its candidates), then the runs close up, in order, each
+    moved left onto the end of the one before: the same list for any number of chunks."""
     r2max = radius * radius
-    k = 0
+    n = order.shape[0]
+    chunks = max(1, min(chunks, n // 256))
+    kept = np.empty(chunks, np.int64)
+    for t in prange(chunks):
+        q0, q1 = n * t // chunks, n * (t + 1) // chunks
+        k = cand_start[q0]
+        for q in range(q0, q1):
+            i = order[q]
+            xi0 = x[i, 0]
+            xi1 = x[i, 1] if dim > 1 else 0.0
+            xi2 = x[i, 2] if dim > 2 else 0.0
+            for c in range(cand_start[q], cand_start[q + 1]):
+                j = cand[c]
+                nbr[k] = j  # branch-free, as in the search
+                k += _distance2(xi0, xi1, xi2, x, j, dim) < r2max
+            start[q + 1] = k
+        kept[t] = k - cand_start[q0]
     start[0] = 0
-    for q in range(order.shape[0]):
-        i = order[q]
-        xi0 = x[i, 0]
-        xi1 = x[i, 1] if dim > 1 else 0.0
-        xi2 = x[i, 2] if dim > 2 else 0.0
-        for c in range(cand_start[q], cand_start[q + 1]):
-            j = cand[c]
-            nbr[k] = j  # branch-free, as in the search
-            k += _distance2(xi0, xi1, xi2, x, j, dim) < r2max
-        start[q + 1] = k
-    return k
+    end = kept[0]
+    for t in range(1, chunks):  # a left move onto the pairs before: a forward copy reads before it writes
+        q0, q1 = n * t // chunks, n * (t + 1) // chunks
+        shift = cand_start[q0] - end
+        for k in range(end, end + kept[t]):
+            nbr[k] = nbr[k + shift]
+        for q in range(q0, q1):
+            start[q + 1] -= shift
+        end += kept[t]
+    return end
 
 
 def _prune_variant(dim):
-    @njit(cache=True)
-    def prune_d(x, order, cand_start, cand, radius, start, nbr):
-        return _prune_body(x, dim, order, cand_start, cand, radius, start, nbr)
+    @njit(cache=True, parallel=True)
+    def prune_d(x, order, cand_start, cand, radius, start, nbr, chunks):
+        return _prune_body(x, dim, order, cand_start, cand, radius, start, nbr, chunks)
     return prune_d
 
 
@@ -350,15 +369,17 @@ class NeighbourList:
                 return start[: n + 1], k
             self._search_buf = np.empty(int(1.2 * self._search_buf.shape[0]) + 4096, ROW)
 
-    def prune(self, x) -> None:
+    def prune(self, x, chunks: int | None = None) -> None:
         """The list at the positions ``x``: the candidates of the last build within its radius.
         Valid while no row has moved farther than skin radius / 2 since that build (the caller
-        keeps that bound: the halo keeper's)."""
+        keeps that bound: the halo keeper's). In ``chunks`` runs of positions at once (default:
+        one per numba thread); the list is the same for any number."""
         n, m = self.order.shape[0], self.cand.shape[0]
         if self._buf is self._search_buf or not m <= self._buf.shape[0] <= 1.3 * m + 8192:
             self._buf = np.empty(m + m // 16 + 4096, ROW)  # the pairs are at most the candidates
         self._start = _offsets(None if self._start is self._search_start else self._start, n, self._buf.shape[0])
-        k = _prune(x, x.shape[1], self.order, self.cand_start, self.cand, self.radius, self._start, self._buf)
+        k = _prune(x, x.shape[1], self.order, self.cand_start, self.cand, self.radius, self._start, self._buf,
+                   get_num_threads() if chunks is None else chunks)
         self.start, self.nbr = self._start[: n + 1], self._buf[:k]
         self._full = None
 

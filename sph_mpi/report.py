@@ -6,6 +6,7 @@ import math
 import os
 import time
 
+import numba
 from mpi4py import MPI
 
 from . import compilation
@@ -64,6 +65,7 @@ def summary(sim, steps: int, stepping_seconds: float, status: str) -> dict:
         "solid_particles": counts.get("solid", 0),
         "sink_particles": counts.get("sink", 0),  # at the start: a sinks probe follows them
         "ranks": comm.size,
+        "threads": numba.get_num_threads(),  # numba threads per rank: the slabs of each pair walk
         "particle_steps_per_second": rate(n),
         "fluid_particle_steps_per_second": rate(counts["fluid"]),
         "resolution": sim.case["resolution"],

@@ -23,7 +23,7 @@ values only) as a checkpoint and the command exits with status 3, printing
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from .fields import FLUID, SINK, SOLID
 from .materials import material_table
@@ -42,11 +42,12 @@ def _scan_body(x, dim, v, a, rho, kind, n, rho_lo, rho_hi, dom_lo, dom_hi, wall_
     """flag[i] = the most severe cause row i shows (0: fine); returns the most severe overall.
 
     Written for a constant ``dim`` and with the tests of a row combined by & rather than
-    short-circuited: 338 against 614 us for 45k rows here.
+    short-circuited: 338 against 614 us for 45k rows here. Rows split over the threads (the
+    most severe cause, a max, is the same however they split).
     """
     nw = wall_in_lo.shape[0]
     worst = 0
-    for i in range(n):
+    for i in prange(n):
         # q * 0 is 0 for a finite q and NaN for NaN or +-inf: one sum tests the whole row
         z = rho[i] * 0.0
         for d in range(dim):
@@ -79,7 +80,7 @@ def _scan_body(x, dim, v, a, rho, kind, n, rho_lo, rho_hi, dom_lo, dom_hi, wall_
 
 
 def _scan_variant(dim):
-    @njit(cache=True)
+    @njit(cache=True, parallel=True)
     def scan_d(x, v, a, rho, kind, n, rho_lo, rho_hi, dom_lo, dom_hi, wall_in_lo, wall_in_hi, wall_out_lo,
                wall_out_hi, flag):
         return _scan_body(x, dim, v, a, rho, kind, n, rho_lo, rho_hi, dom_lo, dom_hi, wall_in_lo, wall_in_hi,

@@ -158,8 +158,10 @@ def test_two_numba_threads_give_bitwise_the_same_run(tmp_path, name):
     finals = {}
     for ranks, threads in ((1, 1), (1, 2), (2, 2)):
         out = tmp_path / f"r{ranks}t{threads}"
-        run_cli(ranks, *THREADED[name], "--steps", "60", "--threads", str(threads), "--set", "output.every=null",
-                "--output", out, "-q", timeout=240)
+        # unbound ranks: Open MPI binds each of one or two ranks to a core, where numba finds one thread only
+        r = run_cli(ranks, *THREADED[name], "--steps", "60", "--threads", str(threads), "--set", "output.every=null",
+                    "--output", out, "-q", timeout=240, env={"OMPI_MCA_hwloc_base_binding_policy": "none"})
+        assert json.loads((out / "summary.json").read_text())["threads"] == threads, r.stderr
         finals[ranks, threads] = _sorted_final(out)[1]
     for key in ((1, 2), (2, 2)):
         for k in finals[1, 1]:

@@ -180,6 +180,20 @@ def test_cli_bad_case_is_one_line_exit_2_and_writes_nothing(tmp_path):
             f"sph-mpi: case error: --output: cannot write to {tmp_path / 'afile' / 'x'}: Not a directory"], r.stderr
 
 
+def test_more_threads_than_the_rank_may_use_are_said_and_capped(tmp_path):
+    """A rank bound to one core (Open MPI binds one or two ranks to a core each) finds one numba
+    thread: --threads 2 runs one, says so, and the summary records it."""
+    out = tmp_path / "run"
+    r = subprocess.run([sys.executable, "-m", "sph_mpi", "poiseuille_2d", "--threads", "2", "--steps", "1", "--output",
+                        str(out), "-q"], capture_output=True, text=True, cwd=tmp_path, timeout=120,
+                       env={**os.environ, "NUMBA_NUM_THREADS": "1"})
+    assert r.returncode == 0, r.stderr
+    assert "--threads 2: this rank may run on 1 core(s) only" in r.stderr and "running 1 thread(s)" in r.stderr
+    assert json.loads((out / "summary.json").read_text())["threads"] == 1
+    r = _cli("poiseuille_2d", "--threads", "0", cwd=tmp_path)
+    assert r.returncode == 2 and r.stderr.strip() == "sph-mpi: case error: --threads must be >= 1, not 0"
+
+
 @pytest.mark.parametrize("name", ["standing_wave_2d", "dam_break_3d"])
 def test_check_counts_the_particles_a_run_builds_without_building_them(tmp_path, name):
     r = _cli(name, "--check", cwd=tmp_path)

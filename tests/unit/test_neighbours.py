@@ -179,7 +179,11 @@ def test_a_list_kept_with_a_skin_and_pruned_holds_every_pair_a_new_search_finds(
     assert pairs(kept) == pairs(plain) and kept.cand.shape[0] > 1.1 * kept.pairs
     step = rng.normal(size=(n, dim))
     moved = x + step / np.linalg.norm(step, axis=1)[:, None] * (0.5 * skin * radius) * rng.random((n, 1))
-    kept.prune(moved)
+    kept.prune(moved, chunks=1)
+    one = kept.start.copy(), kept.nbr.copy()
+    for chunks in (2, 5):  # pruned by runs of positions at once (threads): the very same list
+        kept.prune(moved, chunks=chunks)
+        assert np.array_equal(kept.start, one[0]) and np.array_equal(kept.nbr, one[1]), chunks
     fresh = NeighbourList().build(CellGrid(np.zeros(dim), radius, moved, ids, inert=inert), moved, n_owned,
                                   radius=radius, inert=inert)
     assert pairs(kept) == pairs(fresh) and kept.pairs > 5 * n
