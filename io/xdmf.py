@@ -78,16 +78,21 @@ def _attribute(name: str, item: str, rows: int, shape: tuple, dim: int) -> str:
     return f'<Attribute Name="{name}" AttributeType="{kind}" Center="Node">{item}</Attribute>'
 
 
-def _particles(e: SnapshotEntry, dim: int, name: str) -> list[str]:
+def _geometry(dim: int) -> str:
+    return f'GeometryType="{"XY" if dim == 2 else "XYZ"}"'
+
+
+def _particles(e: SnapshotEntry, dim: int, name: str, timed: bool) -> list[str]:
+    """The particles' grid; ``timed``: it carries the snapshot's time (not inside a spatial collection)."""
     pos_shape, pos_dtype = e.datasets["position"]
-    out = [f'<Grid Name={quoteattr(name)} GridType="Uniform">']
+    out = [f'<Grid Name={quoteattr(name)} GridType="Uniform">'] + ([f'<Time Value="{e.time!r}"/>'] if timed else [])
     out.append(f'<Topology TopologyType="Polyvertex" NumberOfElements="{e.rows}" NodesPerElement="1"/>')
     pos = _data_item(e.file, "position", e.rows, pos_shape, pos_dtype)
     if dim == 1:
         out.append('<Geometry GeometryType="XY"><DataItem ItemType="Function" Function="JOIN($0, 0*$0)" '
                    f'Dimensions="{e.rows} 2">{pos}</DataItem></Geometry>')
     else:
-        out.append(f'<Geometry GeometryType="{"XY" if dim == 2 else "XYZ"}">{pos}</Geometry>')
+        out.append(f'<Geometry {_geometry(dim)}>{pos}</Geometry>')
     for field_name, (shape, dtype) in e.datasets.items():
         if field_name != "position":
             out.append(_attribute(field_name, _data_item(e.file, field_name, e.rows, shape, dtype), e.rows, shape, dim))
@@ -102,8 +107,7 @@ def _mesh(e: SnapshotEntry, group: str, dim: int) -> list[str]:
     out = [f'<Grid Name={quoteattr(group)} GridType="Uniform">',
            f'<Topology TopologyType="{topology}" NumberOfElements="{cells}" NodesPerElement="{per_cell}">'
            f'{_data_item(e.file, "elements", cells, (per_cell,), cell_dtype, group)}</Topology>',
-           f'<Geometry GeometryType="{"XY" if dim == 2 else "XYZ"}">'
-           f'{_data_item(e.file, "position", nodes, (dim,), pos_dtype, group)}</Geometry>']
+           f'<Geometry {_geometry(dim)}>{_data_item(e.file, "position", nodes, (dim,), pos_dtype, group)}</Geometry>']
     for name, (shape, dtype) in datasets.items():
         if name not in ("position", "elements"):
             item = _data_item(e.file, name, nodes, shape[1:], dtype, group)
@@ -119,13 +123,12 @@ def render(entries: list[SnapshotEntry], dim: int) -> str:
         if e.meshes:  # the particles and each mesh, one spatial collection at this time
             out.append(f'<Grid Name={quoteattr(step)} GridType="Collection" CollectionType="Spatial">')
             out.append(f'<Time Value="{e.time!r}"/>')
-            out += _particles(e, dim, "particles")
+            out += _particles(e, dim, "particles", timed=False)
             for group in e.meshes:
                 out += _mesh(e, group, dim)
             out.append("</Grid>")
         else:
-            grid = _particles(e, dim, step)
-            out += [grid[0], f'<Time Value="{e.time!r}"/>'] + grid[1:]
+            out += _particles(e, dim, step, timed=True)
     out += ["</Grid>", "</Domain>", "</Xdmf>", ""]
     return "\n".join(out)
 
