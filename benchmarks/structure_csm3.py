@@ -6,7 +6,8 @@ side by side with scikit-fem's assembly of the same force, on one core.
 1. CSM3 (``sph_mpi.structure.csm.run_csm3``, St Venant-Kirchhoff, 2 s from the straight bar):
    the tip's frequency, mean and amplitude in x and y against the paper
    (``sph_mpi.reference.solids.csm3_errors``), the number of steps at the stable step and the
-   wall time per step (forces, the kicks and drift, the clamp).
+   wall time per step (forces, the kicks and drift, the clamp); then the same with Newmark's
+   implicit steps of ``--newmark-dts``, and a bar ``--stiff`` times stiffer stepped both ways.
 2. The internal force f_a = sum_q P(F) grad N_a w det J of one deformed state (the bar bent by
    its first swing, the state of a CSM3 run at t = 0.25 s, its clamp straight at x = 0.24899 m): ours (``structure.solver.internal_forces``,
    numba) and scikit-fem's (``ElementVector(ElementQuad2())`` on the same Q9 mesh, 3 x 3 Gauss
@@ -94,9 +95,18 @@ def skfem_side_by_side(bar: Structure, nx: int, ny: int):
     return ours, seconds, diff / np.abs(f_int[bar.free]).max()
 
 
+def _errors(run) -> str:
+    """The frequency, mean and amplitude errors against the paper, as table cells."""
+    e = csm3_errors(run.t, run.ux, run.uy)
+    return "".join(f" | {100 * e[k]:+.2f} %" for k in ("error_frequency", "error_x_mean", "error_x_amplitude",
+                                                       "error_y_mean", "error_y_amplitude"))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--meshes", default="18x1,35x2,70x4")
+    ap.add_argument("--newmark-dts", default="0.002,0.005,0.01", help="Newmark's steps (s)")
+    ap.add_argument("--stiff", type=float, default=100.0, help="E's factor for the stiff bar")
     ap.add_argument("--out", type=Path, default=None, help="write structure_csm3.md there")
     args = ap.parse_args()
     meshes = [tuple(int(k) for k in m.split("x")) for m in args.meshes.split(",")]
@@ -104,15 +114,42 @@ def main() -> None:
              f" one core)", "",
              "| mesh (Q9) | nodes | steps | us / step | frequency | x mean | x amplitude | y mean | y amplitude |",
              "|---|---|---|---|---|---|---|---|---|"]
+    run_csm3(2, 1, end=0.01)  # numba's compilation outside the timing
+    run_csm3(2, 1, end=0.01, integrator="newmark", dt=0.002)
+    dts = [float(d) for d in args.newmark_dts.split(",")]
+    implicit = ["", "The same with Newmark's average acceleration (`integrator: newmark`, `structure/newmark.py`) at"
+                " steps of dt, its Newton iterations and tangent factorisations per step:", "",
+                "| mesh (Q9) | dt, s | steps | us / step | iterations / step | factorisations / step | wall s"
+                " (central differences) | frequency | x mean | x amplitude | y mean | y amplitude |",
+                "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for nx, ny in meshes:
-        run_csm3(2, 1, end=0.01)  # numba's compilation outside the timing
-        t, ux, uy, seconds, steps = run_csm3(nx, ny)
-        e = csm3_errors(t, ux, uy)
-        nodes = (2 * nx + 1) * (2 * ny + 1)
-        lines.append(f"| {nx} x {ny} | {nodes} | {steps} | {1e6 * seconds / steps:.1f} | {100 * e['error_frequency']:+.2f} %"
-                     + "".join(f" | {100 * e[k]:+.2f} %" for k in ("error_x_mean", "error_x_amplitude",
-                                                                   "error_y_mean", "error_y_amplitude")) + " |")
+        run = run_csm3(nx, ny)
+        lines.append(f"| {nx} x {ny} | {len(run.structure.x)} | {run.steps} | {1e6 * run.seconds / run.steps:.1f}"
+                     + _errors(run) + " |")
         print(lines[-1], flush=True)
+        for dt in dts:
+            im = run_csm3(nx, ny, integrator="newmark", dt=dt, samples=max(dt, 0.002))
+            solver = im.structure.implicit
+            implicit.append(f"| {nx} x {ny} | {dt:g} | {im.steps} | {1e6 * im.seconds / im.steps:.0f} | "
+                            f"{solver.iterations / im.steps:.2f} | {solver.factorisations / im.steps:.2f} | "
+                            f"{im.seconds:.2f} ({run.seconds:.2f}){_errors(im)} |")
+            print(implicit[-1], flush=True)
+    lines += implicit
+    stiff = args.stiff
+    lines += ["", f"A stiff bar, E x {stiff:g} (the case an implicit step is for), 0.5 s: wall seconds and the largest"
+              " difference of the tip's y from the central differences' run (sampled every 0.01 s), against their y"
+              " amplitude:", "",
+              "| mesh (Q9) | central differences: steps, s | Newmark dt, s | Newmark: steps, s"
+              " | largest y difference |",
+              "|---|---|---|---|---|"]
+    for nx, ny in meshes:
+        ex = run_csm3(nx, ny, end=0.5, samples=0.01, youngs_modulus=stiff * YOUNGS)
+        for dt in dts:
+            im = run_csm3(nx, ny, end=0.5, samples=0.01, youngs_modulus=stiff * YOUNGS, integrator="newmark", dt=dt)
+            diff = np.abs(im.uy - ex.uy).max() / (0.5 * np.ptp(ex.uy))
+            lines.append(f"| {nx} x {ny} | {ex.steps}, {ex.seconds:.2f} | {dt:g} | {im.steps}, {im.seconds:.2f} | "
+                         f"{100 * diff:.2f} % |")
+            print(lines[-1], flush=True)
     lines += ["", "Errors against Turek & Hron (2006), CSM3: frequency 1.0995 Hz, tip x -14.279 +- 14.280 mm,"
               " y -63.541 +- 65.094 mm.", ""]
     try:

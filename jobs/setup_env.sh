@@ -71,7 +71,7 @@ fi
 pip="$venv/bin/python -m pip"
 $pip install -q --upgrade pip
 $pip install -q -c jobs/constraints.txt "setuptools>=77" wheel packaging "cython>=3,<4" pkgconfig \
-  numpy "mpi4py>=4" numba pyyaml matplotlib meshio pytest vtk
+  numpy "mpi4py>=4" numba pyyaml matplotlib meshio scipy pytest vtk
 
 # 4. h5py against the parallel HDF5. Never with build isolation: it would compile mpi4py from
 #    source (that build has grown past 20 GiB here). pip's wheel cache does not know which MPI a

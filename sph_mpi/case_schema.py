@@ -123,6 +123,12 @@ BUILDERS = {
         "clamp": Spec("strs", None, "node sets held fixed (rectangle: left, right, bottom, top; Gmsh: its groups)",
                       nullable=True),
         "damping": Spec("float", 0.0, "mass-proportional damping c (1/s)", check=non_negative),
+        "integrator": Spec("str", "central_difference", "central_difference: explicit, sub-cycled at its stable "
+                           "step; newmark: implicit average acceleration with Newton's method, for a structure "
+                           "too stiff for explicit sub-steps (sph_mpi.structure.newmark)",
+                           choices=["central_difference", "newmark"]),
+        "max_dt": Spec("float", None, "newmark: its longest step (s); null: one step a fluid step", nullable=True,
+                       check=positive),
     }, "a finite-element structure coupled to the liquid (2D, physics.scheme: wcsph; sph_mpi.coupling): interface "
        "markers on the fluid's lattice fill it and are moving dummy walls, the fluid's force on them loads its nodes"),
     "taylor_green": Section({

@@ -26,8 +26,9 @@ The structure is small and replicated: every rank steps the same copy with the s
 nothing about it is communicated but the markers' forces (one gather of a few hundred rows per
 step). Time: the loose staggered scheme of explicit partitioned coupling (Fourey, Hermange,
 Le Touzé & Oger 2017, sec. 3): after each fluid evaluation at t the load is formed; the next step
-advances the structure from t to t + dt under it, sub-cycled at its own stable step, then places
-the markers at t + dt before the fluid's evaluation there.
+advances the structure from t to t + dt under it, sub-cycled at its own stable step (or in
+implicit Newmark steps, ``integrator: newmark``), then places the markers at t + dt before the
+fluid's evaluation there.
 """
 
 from __future__ import annotations
@@ -59,7 +60,8 @@ def coupled_structure(spec: dict, mesh: Mesh, markers: "InterfaceMarkers", gravi
     sets = [mesh.sets[name] for name in spec["clamp"] or []]
     clamped = np.unique(np.concatenate(sets)) if sets else np.zeros(0, np.int64)
     structure = Structure(mesh, spec["rho0"], spec["youngs_modulus"], spec["poisson_ratio"], model=spec["model"],
-                          clamped=clamped, gravity=gravity, damping=spec["damping"])
+                          clamped=clamped, gravity=gravity, damping=spec["damping"], integrator=spec["integrator"],
+                          max_dt=spec["max_dt"])
     return CoupledStructure(structure, markers)
 
 
@@ -155,7 +157,10 @@ class CoupledStructure:
         energy balance over this run (its energy's change against the fluid's work on it)."""
         s = self.structure
         gained = self.energy() - self.energy_start if self.energy_start is not None else 0.0
+        implicit = {} if s.implicit is None else {"newton_iterations": s.implicit.iterations,
+                                                  "factorisations": s.implicit.factorisations}
         return {"nodes": len(s.x), "elements": len(s.mesh.elements), "markers": len(self.markers),
+                "integrator": s.integrator, **implicit,
                 "stable_dt": s.stable_dt(), "substeps": self.substeps, "seconds": self.seconds,
                 "share_of_stepping": self.seconds / stepping_seconds if stepping_seconds > 0 else None,
                 "energy_gained": gained, "work_by_fluid": self.work,
@@ -200,8 +205,10 @@ class CoupledStructure:
 
     def describe(self) -> str:
         s = self.structure
+        stepping = (f"its stable step {s.stable_dt():.3g} s, sub-cycled" if s.implicit is None else
+                    "Newmark-Newton steps" + (f" of at most {s.max_dt:.3g} s" if s.max_dt else ", one a fluid step"))
         return (f"a finite-element structure ({len(s.mesh.elements)} Q9 elements, {len(s.x)} nodes, "
-                f"{len(self.markers)} interface markers; its stable step {s.stable_dt():.3g} s, sub-cycled)")
+                f"{len(self.markers)} interface markers; {stepping})")
 
 
 class StructureLoad(Stage):

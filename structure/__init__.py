@@ -1,5 +1,6 @@
 """A finite-element structure: small meshes, total-Lagrangian hyperelastic elements, explicit
-time stepping with its own stable step (imported as ``sph_mpi.structure``).
+time stepping with its own stable step or implicit (Newmark-Newton) steps of any length
+(imported as ``sph_mpi.structure``).
 
 It knows no SPH and no MPI: a :class:`~sph_mpi.structure.solver.Structure` takes nodal forces
 from outside (the coupling's job) and gives back nodal positions, velocities and accelerations.
@@ -13,4 +14,6 @@ run in element order, so every replica is bitwise the same.
 - the materials, St Venant-Kirchhoff and neo-Hookean in plane strain (P(F), psi(F)), are those of
   :mod:`sph_mpi.continuum`, which the SPH solid shares
 - :mod:`.solver`    lumped mass, internal forces, the stable step, central differences
+- :mod:`.newmark`   the tangent stiffness, Newmark's average acceleration solved by Newton's
+                    method, and the static equilibrium under a load
 """

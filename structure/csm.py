@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import time
+from typing import NamedTuple
 
 import numpy as np
 
@@ -33,13 +34,28 @@ def bar_mesh(nx: int, ny: int):
     return mesh
 
 
-def run_csm3(nx: int, ny: int, model: str = "st_venant_kirchhoff", end: float = 2.0, samples: float = 0.002):
-    """The bar in nx x ny Q9 elements from rest to ``end`` (s): the tip's displacement every
-    ``samples`` seconds, as (t, ux, uy), with the stepping's wall seconds and its number of steps."""
+class Csm3Run(NamedTuple):
+    """A CSM3 run: the tip's displacement (ux, uy) at times t, the stepping's wall seconds, its
+    steps, and the structure as it ended (its Newton counts, if implicit)."""
+
+    t: np.ndarray
+    ux: np.ndarray
+    uy: np.ndarray
+    seconds: float
+    steps: int
+    structure: Structure
+
+
+def run_csm3(nx: int, ny: int, model: str = "st_venant_kirchhoff", end: float = 2.0, samples: float = 0.002,
+             integrator: str = "central_difference", dt: float | None = None, youngs_modulus: float = YOUNGS):
+    """The bar in nx x ny Q9 elements from rest to ``end`` (s), the tip's displacement sampled every
+    ``samples`` seconds (:class:`Csm3Run`). Central differences step at the stable step, Newmark
+    at ``dt`` (or shorter, to divide ``samples``)."""
     mesh = bar_mesh(nx, ny)
-    bar = Structure(mesh, RHO, YOUNGS, POISSON, model=model, clamped=mesh.sets["left"], gravity=GRAVITY)
+    bar = Structure(mesh, RHO, youngs_modulus, POISSON, model=model, clamped=mesh.sets["left"], gravity=GRAVITY,
+                    integrator=integrator)
     tip = mesh.nearest_node(TIP)
-    per_sample = max(1, math.ceil(samples / bar.stable_dt()))
+    per_sample = max(1, math.ceil(samples / (dt if integrator == "newmark" else bar.stable_dt()) * (1 - 1e-12)))
     dt = samples / per_sample
     t, u = [0.0], [np.zeros(2)]
     start = time.perf_counter()
@@ -50,4 +66,4 @@ def run_csm3(nx: int, ny: int, model: str = "st_venant_kirchhoff", end: float = 
         u.append(bar.displacement(tip))
     seconds = time.perf_counter() - start
     u = np.array(u)
-    return np.array(t), u[:, 0], u[:, 1], seconds, round(end / samples) * per_sample
+    return Csm3Run(np.array(t), u[:, 0], u[:, 1], seconds, round(end / samples) * per_sample, bar)

@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from .mesh import Q9_NODES
 
@@ -63,6 +64,18 @@ def reference_gradients(nodes: np.ndarray, elements: np.ndarray) -> tuple[np.nda
     inv = np.linalg.inv(J)                               # dxi_b / dX_a
     grad = np.einsum("qnb,eqba->eqna", SHAPE_GRADIENT, inv)
     return np.ascontiguousarray(grad), det * WEIGHTS[None, :]
+
+
+@njit(inline="always")
+def deformation_gradient(x, elements, grad, e, q, F):
+    """F = sum_a x_a (x) grad_X N_a at Gauss point q of element e, into the in-plane block of the
+    3 x 3 array F (its z row and column left as they are: plane strain, F_zz = 1)."""
+    for r in range(2):
+        for c in range(2):
+            s = 0.0
+            for a in range(9):
+                s += x[elements[e, a], r] * grad[e, q, a, c]
+            F[r, c] = s
 
 
 def locate(nodes: np.ndarray, elements: np.ndarray, points: np.ndarray, tol: float = 1e-10):

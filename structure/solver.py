@@ -15,10 +15,12 @@ Time stepping, the leapfrog the particles use (kick-drift-kick, explicit central
     v += a dt / 2;  x += v dt;  a = (f_ext - f_int(x)) / m + g - c v;  v += a dt / 2
 
 with mass-proportional damping c (1/s; 0: none) on the half-kicked v. Clamped nodes keep x = X,
-v = 0; a prescribed node set follows x = X + d(t) (the caller gives d, v and a). The stable step
-is 2 / omega_max of the linearised structure at rest, omega_max^2 the largest eigenvalue of
-M^-1 K found by power iteration on the internal force's directional derivative, times a safety
-factor (:meth:`Structure.stable_dt`); :meth:`Structure.advance` sub-cycles a longer step.
+v = 0. The stable step is 2 / omega_max of the linearised structure at rest, omega_max^2 the
+largest eigenvalue of M^-1 K found by power iteration on the internal force's directional
+derivative, times a safety factor (:meth:`Structure.stable_dt`); :meth:`Structure.advance`
+sub-cycles a longer step. ``integrator="newmark"`` steps it implicitly instead (:mod:`.newmark`:
+average acceleration, Newton's method), with no stability limit: one step of any length, or
+sub-steps no longer than ``max_dt``.
 """
 
 from __future__ import annotations
@@ -29,8 +31,11 @@ import numpy as np
 from numba import njit
 
 from ..continuum import MODELS, energy_and_piola, lame
-from .elements import SHAPE, reference_gradients
+from .elements import SHAPE, deformation_gradient, reference_gradients
 from .mesh import Mesh
+from .newmark import NewmarkNewton
+
+INTEGRATORS = ("central_difference", "newmark")
 
 
 @njit(cache=True)
@@ -42,12 +47,7 @@ def internal_forces(x, elements, grad, weight, model, lam, mu, force):
     energy = 0.0
     for e in range(elements.shape[0]):
         for q in range(grad.shape[1]):
-            for r in range(2):
-                for c in range(2):
-                    s = 0.0
-                    for a in range(9):
-                        s += x[elements[e, a], r] * grad[e, q, a, c]
-                    F[r, c] = s
+            deformation_gradient(x, elements, grad, e, q, F)
             energy += energy_and_piola(F, model, lam, mu, P) * weight[e, q]
             for a in range(9):
                 n = elements[e, a]
@@ -61,9 +61,13 @@ class Structure:
 
     def __init__(self, mesh: Mesh, rho0: float, youngs_modulus: float, poisson_ratio: float,
                  model: str = "st_venant_kirchhoff", clamped=(), gravity=(0.0, 0.0), damping: float = 0.0,
-                 safety: float = 0.9):
+                 safety: float = 0.9, integrator: str = "central_difference", max_dt: float | None = None):
         if model not in MODELS:
             raise ValueError(f"structure: model {model!r} is not one of {', '.join(MODELS)}")
+        if integrator not in INTEGRATORS:
+            raise ValueError(f"structure: integrator {integrator!r} is not one of {', '.join(INTEGRATORS)}")
+        if max_dt is not None and not max_dt > 0:
+            raise ValueError(f"structure: max_dt must be > 0, not {max_dt}")
         if not (rho0 > 0 and youngs_modulus > 0 and -1.0 < poisson_ratio < 0.5):
             raise ValueError("structure: rho0 and E must be > 0 and nu in (-1, 0.5)")
         self.mesh, self.rho0, self.model = mesh, float(rho0), MODELS[model]
@@ -82,18 +86,26 @@ class Structure:
         self.strain_energy = 0.0
         self.t = 0.0
         self._dt = None
+        self.integrator, self.max_dt = integrator, max_dt
+        self.implicit = NewmarkNewton(self) if integrator == "newmark" else None
         self.accelerations()
 
     # ------------------------------------------------------------------ the step
+    def internal_force_at(self, x, out) -> float:
+        """f_int(x) into ``out``; returns the strain energy at x."""
+        return internal_forces(x, self.mesh.elements, self.grad, self.weight, self.model, self.lam, self.mu, out)
+
     def accelerations(self) -> None:
         """a of the free nodes from f_ext, f_int(x), gravity and the damping of v; 0 where clamped."""
-        self.strain_energy = internal_forces(self.x, self.mesh.elements, self.grad, self.weight, self.model,
-                                             self.lam, self.mu, self.f_int)
+        self.strain_energy = self.internal_force_at(self.x, self.f_int)
         self.a[:] = (self.f_ext - self.f_int) / self.mass[:, None] + self.gravity - self.damping * self.v
         self.a[~self.free] = 0.0
 
     def step(self, dt: float) -> None:
-        """One central-difference step of dt (kick, drift, forces, kick)."""
+        """One step of dt: central differences (kick, drift, forces, kick), or Newmark's."""
+        if self.implicit is not None:
+            self.implicit.step(self, dt)
+            return
         self.v += 0.5 * dt * self.a
         self.x += dt * self.v
         self.accelerations()
@@ -101,8 +113,10 @@ class Structure:
         self.t += dt
 
     def advance(self, dt: float) -> int:
-        """Advance by dt in equal sub-steps no longer than the stable step; returns their number."""
-        steps = max(1, math.ceil(dt / self.stable_dt() * (1 - 1e-12)))
+        """Advance by dt in equal sub-steps no longer than the stable step (Newmark: than max_dt, or
+        one); returns their number."""
+        longest = self.stable_dt() if self.implicit is None else self.max_dt
+        steps = max(1, math.ceil(dt / longest * (1 - 1e-12))) if longest else 1
         for _ in range(steps):
             self.step(dt / steps)
         return steps

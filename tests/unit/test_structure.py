@@ -124,7 +124,7 @@ def test_turek_and_hron_csm3_with_the_structure_alone():
     from sph_mpi.reference.solids import csm3_errors
     from sph_mpi.structure.csm import run_csm3
 
-    t, ux, uy, _, _ = run_csm3(18, 1)
+    t, ux, uy = run_csm3(18, 1)[:3]
     err = csm3_errors(t, ux, uy)
     assert abs(err["error_frequency"]) < 0.02, err
     for k in ("error_x_mean", "error_x_amplitude", "error_y_mean", "error_y_amplitude"):

@@ -1,0 +1,203 @@
+"""Implicit time stepping of the structure: Newmark's average acceleration with Newton's method.
+
+For a structure too stiff for central differences (its stable step 2 / omega_max far below the
+step the fluid or the physics needs), the trapezoidal rule of Newmark (beta = 1/4, gamma = 1/2;
+Hughes, The Finite Element Method, ch. 9; Belytschko, Liu & Moran, sec. 6.3) is unconditionally
+stable for the linearised structure, of second order, and adds no numerical damping:
+
+    x+ = x + dt v + dt^2 ((1/2 - beta) a + beta a+),   v+ = v + dt ((1 - gamma) a + gamma a+)
+
+with a+ from the equation of motion at the end of the step, on the free degrees of freedom,
+
+    R(x+) = M (a+ - g + c v+) + f_int(x+) - f_ext = 0,
+
+(lumped M, mass-proportional damping c, the load f_ext held over the step as the staggered
+coupling holds it). Newton's method solves R = 0 for x+ from a predictor (:meth:`NewmarkNewton.step`),
+each iteration with the consistent tangent
+
+    dR/dx+ = M (1 / (beta dt^2) + c gamma / (beta dt)) + K(x+),
+    K_(a i),(b k) = sum_e sum_q grad_X N_a,J A_iJkL(F) grad_X N_b,L w_q det J_q
+
+(A = dP/dF, :func:`sph_mpi.continuum.plane_strain_tangent`), assembled in element order and
+solved by a sparse LU (SuperLU, one thread): every replica of the structure takes the same steps
+bit for bit. Within a step a factorised tangent is kept while it serves (:class:`NewmarkNewton`:
+a modified Newton method, refreshed where the full one is needed). :func:`static_equilibrium` is
+the same Newton iteration without inertia, for a structure at rest under its load
+(f_int(x) = f_ext + M g).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from numba import njit
+from scipy.sparse.linalg import splu
+
+from ..continuum import plane_strain_tangent
+from .elements import deformation_gradient
+
+BETA, GAMMA = 0.25, 0.5
+
+
+@njit(cache=True)
+def tangent_blocks(x, elements, grad, weight, model, lam, mu, blocks):
+    """Each element's tangent stiffness, 18 x 18 with degree of freedom 2 a + i for node a's
+    component i, into ``blocks`` (elements x 18 x 18)."""
+    F = np.eye(3)
+    A = np.empty((2, 2, 2, 2))
+    B = np.empty((9, 2, 2, 2))  # B[a, i, k, L] = sum_J grad N_a,J A_iJkL
+    for e in range(elements.shape[0]):
+        for r in range(18):
+            for c in range(18):
+                blocks[e, r, c] = 0.0
+        for q in range(grad.shape[1]):
+            deformation_gradient(x, elements, grad, e, q, F)
+            plane_strain_tangent(F, model, lam, mu, A)
+            w = weight[e, q]
+            for a in range(9):
+                for i in range(2):
+                    for k in range(2):
+                        for L in range(2):
+                            B[a, i, k, L] = (grad[e, q, a, 0] * A[i, 0, k, L] + grad[e, q, a, 1] * A[i, 1, k, L]) * w
+            for a in range(9):
+                for i in range(2):
+                    for b in range(9):
+                        for k in range(2):
+                            blocks[e, 2 * a + i, 2 * b + k] += (B[a, i, k, 0] * grad[e, q, b, 0]
+                                                                + B[a, i, k, 1] * grad[e, q, b, 1])
+
+
+class NewmarkNewton:
+    """The implicit step of one structure (module docstring): the tangent's sparsity, found once
+    from the mesh and the clamp, and the step. A step factorises the tangent at its start and
+    reuses it while each iteration cuts the residual at least ``refresh`` fold (the inertia
+    M / (beta dt^2) dominates it at short steps); when one does not, the tangent is assembled and
+    factorised again where the iteration stands. Nothing is kept from one step to the next, so a
+    run restarted from a checkpoint (x, v, a) steps as the run that wrote it did, bit for bit.
+    ``iterations`` and ``factorisations`` count what was done."""
+
+    max_iterations = 30
+    tolerance = 1e-8  # of the residual, relative to the largest force in play (round-off: about 1e-9)
+    refresh = 10.0
+    settled = 1e-12  # a correction this small against the structure's size ends the iteration
+
+    def __init__(self, structure):
+        s = structure
+        n = len(s.x)
+        self.free_dof = np.flatnonzero(np.repeat(s.free, 2))   # node a's component i is 2 a + i
+        nf = len(self.free_dof)
+        index = np.full(2 * n, -1, np.int64)
+        index[self.free_dof] = np.arange(nf)
+        dof = (2 * s.mesh.elements[:, :, None] + np.arange(2)).reshape(len(s.mesh.elements), 18)
+        rows = index[np.repeat(dof, 18, axis=1)].ravel()      # blocks[e, r, c] -> (dof[e, r], dof[e, c])
+        cols = index[np.tile(dof, (1, 18))].ravel()
+        self.keep = (rows >= 0) & (cols >= 0)
+        # the compressed-column pattern, and where each kept block entry adds into its values (in
+        # block order: a bincount sums them in that order, the same on every replica)
+        key = cols[self.keep] * nf + rows[self.keep]
+        entries, self.slot = np.unique(key, return_inverse=True)
+        self.indices = (entries % nf).astype(np.int32)
+        self.indptr = np.searchsorted(entries // nf, np.arange(nf + 1)).astype(np.int32)
+        self.diagonal_slot = np.searchsorted(entries, np.arange(nf) * (nf + 1))
+        self.mass = np.repeat(s.mass, 2)[self.free_dof]
+        self.blocks = np.zeros((len(s.mesh.elements), 18, 18))
+        self.iterations = self.factorisations = 0
+        self.length = float(np.ptp(s.X, axis=0).max())
+
+    def assembled(self, s, x, diagonal: np.ndarray):
+        """K(x) on the free degrees of freedom plus ``diagonal``, a compressed-column matrix."""
+        tangent_blocks(x, s.mesh.elements, s.grad, s.weight, s.model, s.lam, s.mu, self.blocks)
+        nf = len(self.free_dof)
+        values = np.bincount(self.slot, weights=self.blocks.ravel()[self.keep], minlength=len(self.indices))
+        values[self.diagonal_slot] += diagonal
+        return sp.csc_matrix((values, self.indices, self.indptr), shape=(nf, nf))
+
+    def tangent(self, s, x, diagonal: np.ndarray):
+        """:meth:`assembled`, factorised (SuperLU)."""
+        self.factorisations += 1
+        return splu(self.assembled(s, x, diagonal), permc_spec="MMD_AT_PLUS_A")  # its pattern is symmetric
+
+    def _newton(self, s, base, starts, residual, diagonal, what: str):
+        """Newton's iterations on w, the free degrees of freedom's displacement from ``base``
+        (nodes x 2), until the residual R(w, f_int(base + w)) (free degrees of freedom, and the
+        force scale it is judged by) vanishes; they start from whichever of ``starts`` has the
+        smaller residual (the first on a tie). Returns base + w and w. The unknown is a small
+        offset, not x, so that an acceleration w / (beta dt^2) loses no digits to x."""
+        ff = self.free_dof
+        f_int = np.zeros_like(base)
+        x = base.copy()
+
+        def evaluate(w):
+            x.reshape(-1)[ff] = base.reshape(-1)[ff] + w
+            s.strain_energy = s.internal_force_at(x, f_int)
+            return residual(w, f_int.reshape(-1)[ff])
+
+        tried = [(np.abs(evaluate(w)[0]).max(), k) for k, w in enumerate(starts)]
+        w = starts[min(tried)[1]].copy()
+        lu, last, settled = None, np.inf, False
+        for _ in range(self.max_iterations):
+            R, scale = evaluate(w)
+            size = np.abs(R).max()
+            if settled or size <= self.tolerance * scale:
+                s.f_int[:] = f_int
+                return x, w
+            if lu is None or size * self.refresh > last:
+                lu = self.tangent(s, x, diagonal)
+            last = size
+            self.iterations += 1
+            dw = lu.solve(-R)
+            # a correction at round-off (the residual's floor is set by the elements' own forces, which
+            # cancel at a node, not by the net force the tolerance is judged against)
+            settled = np.abs(dw).max() <= self.settled * self.length
+            w += dw
+        raise RuntimeError(f"structure: Newton's method did not converge in {self.max_iterations} iterations "
+                           f"({what} at t = {s.t:.6g} s): a shorter step (structure.max_dt) may")
+
+    def step(self, s, dt: float) -> None:
+        """One Newmark step of dt: x, v, a of structure s at t + dt. The unknown is w = x+ - x - dt v,
+        a+ = w / (beta dt^2) - (1 / (2 beta) - 1) a, from the better of two predictors: a+ = a (w =
+        dt^2 a / 2: good while the accelerations are smooth) and constant velocity (w = 0: better
+        after a long step, whose end accelerations the trapezoidal rule does not damp)."""
+        ff = self.free_dof
+        v0, a0 = s.v.reshape(-1)[ff].copy(), s.a.reshape(-1)[ff].copy()
+        m, c = self.mass, s.damping
+        g = np.broadcast_to(s.gravity, s.x.shape).reshape(-1)[ff]
+        f_ext = s.f_ext.reshape(-1)[ff]
+
+        def a_new(w):
+            return w / (BETA * dt * dt) - (0.5 / BETA - 1.0) * a0
+
+        def residual(w, f_int):
+            a = a_new(w)
+            inertia = m * (a - g + c * (v0 + dt * ((1.0 - GAMMA) * a0 + GAMMA * a)))
+            scale = max(np.abs(f_int).max(), np.abs(m * g).max(), np.abs(f_ext).max(), np.abs(inertia).max(), 1e-300)
+            return inertia + f_int - f_ext, scale
+
+        base = s.x.copy()
+        base.reshape(-1)[ff] += dt * v0
+        starts = [0.5 * dt * dt * a0, np.zeros(len(ff))]
+        x, w = self._newton(s, base, starts, residual, m * (1.0 / (BETA * dt * dt) + c * GAMMA / (BETA * dt)),
+                            "a Newmark step")
+        a = a_new(w)
+        s.x[:] = x
+        s.v.reshape(-1)[ff] = v0 + dt * ((1.0 - GAMMA) * a0 + GAMMA * a)
+        s.a.reshape(-1)[ff] = a
+        s.t += dt
+
+
+def static_equilibrium(s) -> int:
+    """Structure s at rest where f_int(x) = f_ext + M g (v = a = 0), by Newton's method from its
+    present x; returns the iterations taken."""
+    solver = NewmarkNewton(s)
+    ff = solver.free_dof
+    m = solver.mass
+    load = s.f_ext.reshape(-1)[ff] + m * np.broadcast_to(s.gravity, s.x.shape).reshape(-1)[ff]
+
+    def residual(w, f_int):
+        return f_int - load, max(np.abs(f_int).max(), np.abs(load).max(), 1e-300)
+
+    s.x[:] = solver._newton(s, s.x.copy(), [np.zeros(len(ff))], residual, np.zeros(len(ff)),
+                            "the static equilibrium")[0]
+    s.v[:] = 0.0
+    s.a[:] = 0.0
+    return solver.iterations

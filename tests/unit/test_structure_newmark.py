@@ -1,0 +1,110 @@
+"""The structure's implicit steps (sph_mpi.structure.newmark): the tangent stiffness against the
+internal force's own derivative, the static equilibrium of a cantilever against beam theory,
+Newmark's energy and stability at steps far past the explicit limit, and Turek & Hron's CSM3."""
+
+import numpy as np
+import pytest
+
+from sph_mpi.continuum import lame
+from sph_mpi.structure.mesh import rectangle
+from sph_mpi.structure.newmark import NewmarkNewton, static_equilibrium
+from sph_mpi.structure.solver import Structure
+
+
+def _assembled_tangent(s, x):
+    solver = NewmarkNewton(s)
+    return solver, solver.assembled(s, x, np.zeros(len(solver.free_dof))).toarray()
+
+
+@pytest.mark.parametrize("model", ["st_venant_kirchhoff", "neo_hookean"])
+def test_the_tangent_is_the_derivative_of_the_internal_force(model):
+    """K_(a i),(b k) = d f_int_(a i) / d x_(b k) at a randomly deformed state, against the central
+    difference of f_int (measured 8e-11 of the largest entry); symmetric (a hyperelastic law)."""
+    mesh = rectangle([0.0, 0.0], [0.3, 0.1], 3, 2)
+    s = Structure(mesh, 1000.0, 1.0e6, 0.3, model=model, clamped=mesh.sets["left"])
+    x = s.X + 0.002 * np.random.default_rng(1).standard_normal(s.X.shape)
+    solver, K = _assembled_tangent(s, x)
+    eps, fp, fm = 1e-7, np.zeros_like(x), np.zeros_like(x)
+    numeric = np.zeros_like(K)
+    for c, d in enumerate(solver.free_dof):
+        xp, xm = x.copy(), x.copy()
+        xp.reshape(-1)[d] += eps
+        xm.reshape(-1)[d] -= eps
+        s.internal_force_at(xp, fp)
+        s.internal_force_at(xm, fm)
+        numeric[:, c] = ((fp - fm) / (2 * eps)).reshape(-1)[solver.free_dof]
+    assert np.abs(K - numeric).max() < 1e-8 * np.abs(K).max()
+    assert np.abs(K - K.T).max() < 1e-14 * np.abs(K).max()
+    # the factorised sparse matrix the steps use is the same matrix
+    lu = solver.tangent(s, x, np.zeros(len(solver.free_dof)))
+    r = np.random.default_rng(2).standard_normal(len(solver.free_dof))
+    assert np.allclose(K @ lu.solve(r), r, rtol=0, atol=1e-8 * np.abs(r).max())
+
+
+def test_a_cantilever_under_its_weight_rests_where_beam_theory_puts_its_tip():
+    """The CSM bar's section (0.35 x 0.02 m, E 1.4 MPa, nu 0.4) clamped at one end under a small
+    gravity (0.002 m/s^2: linear), 70 x 4 Q9: the tip's deflection against Timoshenko's cantilever
+    in plane strain, q L^4 / (8 E' I) + q L^2 / (2 kappa G A), E' = E / (1 - nu^2), kappa 5/6:
+    within 1 % (measured -0.70 %; -0.98 / -0.70 / -0.61 % at 35 x 2 / 70 x 4 / 140 x 8, the clamped
+    face's end effect that beam theory leaves out), in a few Newton iterations."""
+    L, H, E, nu, rho, g = 0.35, 0.02, 1.4e6, 0.4, 1000.0, 0.002
+    mesh = rectangle([0.0, 0.0], [L, H], 70, 4)
+    s = Structure(mesh, rho, E, nu, clamped=mesh.sets["left"], gravity=(0.0, -g))
+    assert static_equilibrium(s) <= 5
+    q, inertia, mu = rho * g * H, H ** 3 / 12, lame(E, nu)[1]
+    theory = q * L ** 4 / (8 * E / (1 - nu ** 2) * inertia) + q * L ** 2 / (2 * 5 / 6 * mu * H)
+    tip = s.displacement(mesh.nearest_node([L, H / 2]))[1]
+    assert abs(-tip / theory - 1.0) < 0.01, (tip, theory)
+    f = np.zeros_like(s.x)
+    s.internal_force_at(s.x, f)  # in equilibrium: f_int = m g at every free node
+    assert np.abs((f - s.mass[:, None] * s.gravity)[s.free]).max() < 1e-8 * np.abs(f).max()
+
+
+def test_newmark_stays_stable_and_keeps_a_free_vibration_s_energy_past_the_explicit_limit():
+    """The clamped plate of the explicit energy test swinging, stepped at 10 and 20 times its
+    stable step (central differences blow up at 1.5 times it): kinetic + strain energy within
+    1e-3 of its start at 10 times (measured 4.9e-4 over 400 steps) and 2e-2 at 20 (measured 6.0e-3
+    over 200, a slow loss: the trapezoidal rule conserves the energy of the linearised plate only),
+    never above the start by more than 3e-4 (measured 1.4e-4): nothing grows."""
+    for factor, bound in ((10, 1e-3), (20, 2e-2)):
+        mesh = rectangle([0.0, 0.0], [0.3, 0.1], 6, 2)
+        s = Structure(mesh, 1000.0, 1.0e6, 0.3, clamped=mesh.sets["left"], integrator="newmark")
+        s.v[:, 1] = 0.5 * mesh.nodes[:, 0] / 0.3
+        s.v[s.clamped] = 0.0
+        e0 = s.kinetic_energy() + s.strain_energy
+        dt = factor * s.stable_dt()
+        error = []
+        for _ in range(4000 // factor):
+            s.step(dt)
+            error.append((s.kinetic_energy() + s.strain_energy - e0) / e0)
+        assert np.abs(error).max() < bound and max(error) < 3e-4, (factor, min(error), max(error))
+    assert s.advance(3.5 * dt) == 1  # no max_dt: one step of any length
+    s.max_dt = dt
+    assert s.advance(3.5 * dt) == 4
+
+
+def test_turek_and_hron_csm3_in_newmark_steps():
+    """CSM3 at 18 x 1 Q9 in Newmark steps of 5 ms (the explicit stable step is 0.1 ms): frequency
+    within 2 % and mean and amplitude within 5 % of the paper (measured +0.07 %, x +0.60 %, y +1.05 /
+    -1.39 %: the explicit run's figures to 0.05 %), about 5 Newton iterations a step."""
+    from sph_mpi.reference.solids import csm3_errors
+    from sph_mpi.structure.csm import run_csm3
+
+    run = run_csm3(18, 1, integrator="newmark", dt=0.005, samples=0.005)
+    err = csm3_errors(run.t, run.ux, run.uy)
+    assert abs(err["error_frequency"]) < 0.02, err
+    for k in ("error_x_mean", "error_x_amplitude", "error_y_mean", "error_y_amplitude"):
+        assert abs(err[k]) < 0.05, (k, err)
+    assert run.structure.implicit.iterations < 8 * run.steps
+
+
+def test_a_step_newton_cannot_finish_says_so_and_bad_options_are_refused():
+    mesh = rectangle([0.0, 0.0], [0.3, 0.1], 3, 1)
+    s = Structure(mesh, 1000.0, 1.0e6, 0.3, clamped=mesh.sets["left"], gravity=(0.0, -9.81), integrator="newmark")
+    s.implicit.max_iterations = 1
+    with pytest.raises(RuntimeError, match="did not converge in 1 iterations .a Newmark step at t = 0 s.: a shorter"):
+        s.step(0.05)
+    with pytest.raises(ValueError, match="integrator 'implicit' is not one of central_difference, newmark"):
+        Structure(mesh, 1000.0, 1.0e6, 0.3, integrator="implicit")
+    with pytest.raises(ValueError, match="max_dt must be > 0"):
+        Structure(mesh, 1000.0, 1.0e6, 0.3, integrator="newmark", max_dt=0.0)
