@@ -3,8 +3,8 @@ description: >
   Antoci, Gallati & Sibilla (2007): a water column 0.1 m wide and 0.14 m high held by a rubber
   gate 0.079 m long and 0.005 m thick, clamped at its top to a rigid wall that holds the water
   above it, its lower end free on the floor. At t = 0 the water pushes the gate open and flows
-  out beneath it. The gate is a finite-element structure (St Venant-Kirchhoff, Q9 elements)
-  coupled to the liquid through interface markers; its free end's displacement is compared
+  out beneath it. The gate is a finite-element structure (St Venant-Kirchhoff, Q9 elements,
+  Newmark's implicit steps) coupled to the liquid through interface markers; its free end's displacement is compared
   with the experiment's over 0..0.36 s.
 dim: 2
 length: 0.1          # the column's width (m)
@@ -32,6 +32,9 @@ particles:
     poisson_ratio: 0.4
     model: st_venant_kirchhoff
     clamp: [top]
+    # implicit, one step a fluid step: explicit sub-steps (40 a fluid step) under the held load let
+    # the interface's fast modes grow at 1 mm until the gate fails at t = 0.167 s
+    integrator: newmark
 physics:
   kernel: wendland_c2
   h_factor: 1.3

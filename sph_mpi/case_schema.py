@@ -129,6 +129,10 @@ BUILDERS = {
                            choices=["central_difference", "newmark"]),
         "max_dt": Spec("float", None, "newmark: its longest step (s); null: one step a fluid step", nullable=True,
                        check=positive),
+        "spectral_radius": Spec("float", None, "newmark: null, the trapezoidal rule (no numerical damping); a "
+                                "value rho in [0, 1], Chung & Hulbert's generalized-alpha, which damps the modes a "
+                                "step does not resolve to rho a step", nullable=True,
+                                check=lambda v: None if 0.0 <= v <= 1.0 else "must be in [0, 1]"),
     }, "a finite-element structure coupled to the liquid (2D, physics.scheme: wcsph; sph_mpi.coupling): interface "
        "markers on the fluid's lattice fill it and are moving dummy walls, the fluid's force on them loads its nodes"),
     "taylor_green": Section({

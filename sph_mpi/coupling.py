@@ -61,7 +61,7 @@ def coupled_structure(spec: dict, mesh: Mesh, markers: "InterfaceMarkers", gravi
     clamped = np.unique(np.concatenate(sets)) if sets else np.zeros(0, np.int64)
     structure = Structure(mesh, spec["rho0"], spec["youngs_modulus"], spec["poisson_ratio"], model=spec["model"],
                           clamped=clamped, gravity=gravity, damping=spec["damping"], integrator=spec["integrator"],
-                          max_dt=spec["max_dt"])
+                          max_dt=spec["max_dt"], spectral_radius=spec["spectral_radius"])
     return CoupledStructure(structure, markers)
 
 

@@ -47,13 +47,14 @@ class Csm3Run(NamedTuple):
 
 
 def run_csm3(nx: int, ny: int, model: str = "st_venant_kirchhoff", end: float = 2.0, samples: float = 0.002,
-             integrator: str = "central_difference", dt: float | None = None, youngs_modulus: float = YOUNGS):
+             integrator: str = "central_difference", dt: float | None = None, youngs_modulus: float = YOUNGS,
+             spectral_radius: float | None = None):
     """The bar in nx x ny Q9 elements from rest to ``end`` (s), the tip's displacement sampled every
     ``samples`` seconds (:class:`Csm3Run`). Central differences step at the stable step, Newmark
-    at ``dt`` (or shorter, to divide ``samples``)."""
+    (or generalized-alpha, with ``spectral_radius``) at ``dt`` (or shorter, to divide ``samples``)."""
     mesh = bar_mesh(nx, ny)
     bar = Structure(mesh, RHO, youngs_modulus, POISSON, model=model, clamped=mesh.sets["left"], gravity=GRAVITY,
-                    integrator=integrator)
+                    integrator=integrator, spectral_radius=spectral_radius)
     tip = mesh.nearest_node(TIP)
     per_sample = max(1, math.ceil(samples / (dt if integrator == "newmark" else bar.stable_dt()) * (1 - 1e-12)))
     dt = samples / per_sample

@@ -12,10 +12,17 @@ with a+ from the equation of motion at the end of the step, on the free degrees 
     R(x+) = M (a+ - g + c v+) + f_int(x+) - f_ext = 0,
 
 (lumped M, mass-proportional damping c, the load f_ext held over the step as the staggered
-coupling holds it). Newton's method solves R = 0 for x+ from a predictor (:meth:`NewmarkNewton.step`),
-each iteration with the consistent tangent
+coupling holds it). The generalized-alpha method of Chung & Hulbert (:func:`rule`) takes the same
+updates with other beta and gamma and balances the forces inside the step instead,
 
-    dR/dx+ = M (1 / (beta dt^2) + c gamma / (beta dt)) + K(x+),
+    M (a_(n+1-alpha_m) - g + c v_(n+1-alpha_f)) + f_int(x_(n+1-alpha_f)) - f_ext = 0,
+    q_(n+1-alpha) = (1 - alpha) q+ + alpha q,
+
+which damps the modes a step cannot resolve (alpha_m = alpha_f = 0 is Newmark's rule). Newton's
+method solves R = 0 for x+ from a predictor (:meth:`NewmarkNewton.step`), each iteration with
+the consistent tangent
+
+    dR/dx+ = M ((1 - alpha_m) / (beta dt^2) + c (1 - alpha_f) gamma / (beta dt)) + (1 - alpha_f) K,
     K_(a i),(b k) = sum_e sum_q grad_X N_a,J A_iJkL(F) grad_X N_b,L w_q det J_q
 
 (A = dP/dF, :func:`sph_mpi.continuum.plane_strain_tangent`), assembled in element order and
@@ -81,9 +88,10 @@ class NewmarkNewton:
     refresh = 10.0
     settled = 1e-12  # a correction this small against the structure's size ends the iteration
 
-    def __init__(self, structure):
+    def __init__(self, structure, spectral_radius: float | None = None):
         s = structure
         n = len(s.x)
+        self.alpha_m, self.alpha_f, self.beta, self.gamma = rule(spectral_radius)
         self.free_dof = np.flatnonzero(np.repeat(s.free, 2))   # node a's component i is 2 a + i
         nf = len(self.free_dof)
         index = np.full(2 * n, -1, np.int64)
@@ -104,31 +112,32 @@ class NewmarkNewton:
         self.iterations = self.factorisations = 0
         self.length = float(np.ptp(s.X, axis=0).max())
 
-    def assembled(self, s, x, diagonal: np.ndarray):
-        """K(x) on the free degrees of freedom plus ``diagonal``, a compressed-column matrix."""
+    def assembled(self, s, x, diagonal: np.ndarray, factor: float = 1.0):
+        """factor K(x) on the free degrees of freedom plus ``diagonal``, a compressed-column matrix."""
         tangent_blocks(x, s.mesh.elements, s.grad, s.weight, s.model, s.lam, s.mu, self.blocks)
         nf = len(self.free_dof)
         values = np.bincount(self.slot, weights=self.blocks.ravel()[self.keep], minlength=len(self.indices))
+        values *= factor
         values[self.diagonal_slot] += diagonal
         return sp.csc_matrix((values, self.indices, self.indptr), shape=(nf, nf))
 
-    def tangent(self, s, x, diagonal: np.ndarray):
+    def tangent(self, s, x, diagonal: np.ndarray, factor: float = 1.0):
         """:meth:`assembled`, factorised (SuperLU)."""
         self.factorisations += 1
-        return splu(self.assembled(s, x, diagonal), permc_spec="MMD_AT_PLUS_A")  # its pattern is symmetric
+        return splu(self.assembled(s, x, diagonal, factor), permc_spec="MMD_AT_PLUS_A")  # a symmetric pattern
 
-    def _newton(self, s, base, starts, residual, diagonal, what: str):
-        """Newton's iterations on w, the free degrees of freedom's displacement from ``base``
-        (nodes x 2), until the residual R(w, f_int(base + w)) (free degrees of freedom, and the
-        force scale it is judged by) vanishes; they start from whichever of ``starts`` has the
-        smaller residual (the first on a tie). Returns base + w and w. The unknown is a small
-        offset, not x, so that an acceleration w / (beta dt^2) loses no digits to x."""
+    def _newton(self, s, base, starts, residual, diagonal, what: str, factor: float = 1.0):
+        """Newton's iterations on w, the free degrees of freedom's displacement, until the residual
+        R(w, f_int(base + factor w)) (free degrees of freedom, and the force scale it is judged by)
+        vanishes, its Jacobian factor K + diag(``diagonal``); they start from whichever of
+        ``starts`` has the smaller residual (the first on a tie). Returns w. The unknown is a
+        small offset, not x, so that an acceleration w / (beta dt^2) loses no digits to x."""
         ff = self.free_dof
         f_int = np.zeros_like(base)
         x = base.copy()
 
         def evaluate(w):
-            x.reshape(-1)[ff] = base.reshape(-1)[ff] + w
+            x.reshape(-1)[ff] = base.reshape(-1)[ff] + factor * w
             s.strain_energy = s.internal_force_at(x, f_int)
             return residual(w, f_int.reshape(-1)[ff])
 
@@ -140,9 +149,9 @@ class NewmarkNewton:
             size = np.abs(R).max()
             if settled or size <= self.tolerance * scale:
                 s.f_int[:] = f_int
-                return x, w
+                return w
             if lu is None or size * self.refresh > last:
-                lu = self.tangent(s, x, diagonal)
+                lu = self.tangent(s, x, diagonal, factor)
             last = size
             self.iterations += 1
             dw = lu.solve(-R)
@@ -154,35 +163,57 @@ class NewmarkNewton:
                            f"({what} at t = {s.t:.6g} s): a shorter step (structure.max_dt) may")
 
     def step(self, s, dt: float) -> None:
-        """One Newmark step of dt: x, v, a of structure s at t + dt. The unknown is w = x+ - x - dt v,
+        """One step of dt: x, v, a of structure s at t + dt. The unknown is w = x+ - x - dt v, with
         a+ = w / (beta dt^2) - (1 / (2 beta) - 1) a, from the better of two predictors: a+ = a (w =
         dt^2 a / 2: good while the accelerations are smooth) and constant velocity (w = 0: better
         after a long step, whose end accelerations the trapezoidal rule does not damp)."""
         ff = self.free_dof
+        am, af, beta, gamma = self.alpha_m, self.alpha_f, self.beta, self.gamma
         v0, a0 = s.v.reshape(-1)[ff].copy(), s.a.reshape(-1)[ff].copy()
         m, c = self.mass, s.damping
         g = np.broadcast_to(s.gravity, s.x.shape).reshape(-1)[ff]
         f_ext = s.f_ext.reshape(-1)[ff]
 
         def a_new(w):
-            return w / (BETA * dt * dt) - (0.5 / BETA - 1.0) * a0
+            return w / (beta * dt * dt) - (0.5 / beta - 1.0) * a0
 
-        def residual(w, f_int):
+        def residual(w, f_int):  # f_int at x_(n+1-alpha_f)
             a = a_new(w)
-            inertia = m * (a - g + c * (v0 + dt * ((1.0 - GAMMA) * a0 + GAMMA * a)))
+            v = v0 + dt * ((1.0 - gamma) * a0 + gamma * a)
+            inertia = m * ((1.0 - am) * a + am * a0 - g + c * ((1.0 - af) * v + af * v0))
             scale = max(np.abs(f_int).max(), np.abs(m * g).max(), np.abs(f_ext).max(), np.abs(inertia).max(), 1e-300)
             return inertia + f_int - f_ext, scale
 
-        base = s.x.copy()
-        base.reshape(-1)[ff] += dt * v0
+        base = s.x.copy()  # x_(n+1-alpha_f) = x + (1 - alpha_f) (dt v + w)
+        base.reshape(-1)[ff] += (1.0 - af) * dt * v0
         starts = [0.5 * dt * dt * a0, np.zeros(len(ff))]
-        x, w = self._newton(s, base, starts, residual, m * (1.0 / (BETA * dt * dt) + c * GAMMA / (BETA * dt)),
-                            "a Newmark step")
+        diagonal = m * ((1.0 - am) / (beta * dt * dt) + c * (1.0 - af) * gamma / (beta * dt))
+        w = self._newton(s, base, starts, residual, diagonal, "an implicit step", 1.0 - af)
         a = a_new(w)
-        s.x[:] = x
-        s.v.reshape(-1)[ff] = v0 + dt * ((1.0 - GAMMA) * a0 + GAMMA * a)
+        if af != 0.0:  # f_int and the strain energy at the end of the step, not at the interior point
+            s.x.reshape(-1)[ff] += dt * v0 + w
+            s.strain_energy = s.internal_force_at(s.x, s.f_int)
+        else:
+            s.x.reshape(-1)[ff] = base.reshape(-1)[ff] + w
+        s.v.reshape(-1)[ff] = v0 + dt * ((1.0 - gamma) * a0 + gamma * a)
         s.a.reshape(-1)[ff] = a
         s.t += dt
+
+
+def rule(spectral_radius: float | None) -> tuple[float, float, float, float]:
+    """(alpha_m, alpha_f, beta, gamma): None, Newmark's trapezoidal rule (0, 0, 1/4, 1/2); else the
+    generalized-alpha method of Chung & Hulbert (1993, J. Appl. Mech. 60, 371, eqs. 25 and 17) with
+    that spectral radius rho at infinite frequency: alpha_m = (2 rho - 1) / (rho + 1), alpha_f =
+    rho / (rho + 1), gamma = 1/2 - alpha_m + alpha_f, beta = (1 - alpha_m + alpha_f)^2 / 4. Second
+    order; rho < 1 damps the modes a step does not resolve (to rho per step at omega dt -> inf)
+    and hardly the resolved ones."""
+    if spectral_radius is None:
+        return 0.0, 0.0, BETA, GAMMA
+    rho = float(spectral_radius)
+    if not 0.0 <= rho <= 1.0:
+        raise ValueError(f"structure: spectral_radius must be in [0, 1], not {rho}")
+    am, af = (2.0 * rho - 1.0) / (rho + 1.0), rho / (rho + 1.0)
+    return am, af, 0.25 * (1.0 - am + af) ** 2, 0.5 - am + af
 
 
 def static_equilibrium(s) -> int:
@@ -196,8 +227,8 @@ def static_equilibrium(s) -> int:
     def residual(w, f_int):
         return f_int - load, max(np.abs(f_int).max(), np.abs(load).max(), 1e-300)
 
-    s.x[:] = solver._newton(s, s.x.copy(), [np.zeros(len(ff))], residual, np.zeros(len(ff)),
-                            "the static equilibrium")[0]
+    s.x.reshape(-1)[ff] += solver._newton(s, s.x.copy(), [np.zeros(len(ff))], residual, np.zeros(len(ff)),
+                                          "the static equilibrium")
     s.v[:] = 0.0
     s.a[:] = 0.0
     return solver.iterations

@@ -19,8 +19,9 @@ v = 0. The stable step is 2 / omega_max of the linearised structure at rest, ome
 largest eigenvalue of M^-1 K found by power iteration on the internal force's directional
 derivative, times a safety factor (:meth:`Structure.stable_dt`); :meth:`Structure.advance`
 sub-cycles a longer step. ``integrator="newmark"`` steps it implicitly instead (:mod:`.newmark`:
-average acceleration, Newton's method), with no stability limit: one step of any length, or
-sub-steps no longer than ``max_dt``.
+average acceleration, Newton's method; or Chung & Hulbert's generalized-alpha with
+``spectral_radius``), with no stability limit: one step of any length, or sub-steps no longer
+than ``max_dt``.
 """
 
 from __future__ import annotations
@@ -61,13 +62,16 @@ class Structure:
 
     def __init__(self, mesh: Mesh, rho0: float, youngs_modulus: float, poisson_ratio: float,
                  model: str = "st_venant_kirchhoff", clamped=(), gravity=(0.0, 0.0), damping: float = 0.0,
-                 safety: float = 0.9, integrator: str = "central_difference", max_dt: float | None = None):
+                 safety: float = 0.9, integrator: str = "central_difference", max_dt: float | None = None,
+                 spectral_radius: float | None = None):
         if model not in MODELS:
             raise ValueError(f"structure: model {model!r} is not one of {', '.join(MODELS)}")
         if integrator not in INTEGRATORS:
             raise ValueError(f"structure: integrator {integrator!r} is not one of {', '.join(INTEGRATORS)}")
         if max_dt is not None and not max_dt > 0:
             raise ValueError(f"structure: max_dt must be > 0, not {max_dt}")
+        if spectral_radius is not None and integrator != "newmark":
+            raise ValueError("structure: spectral_radius is the implicit integrator's (integrator: newmark)")
         if not (rho0 > 0 and youngs_modulus > 0 and -1.0 < poisson_ratio < 0.5):
             raise ValueError("structure: rho0 and E must be > 0 and nu in (-1, 0.5)")
         self.mesh, self.rho0, self.model = mesh, float(rho0), MODELS[model]
@@ -87,7 +91,7 @@ class Structure:
         self.t = 0.0
         self._dt = None
         self.integrator, self.max_dt = integrator, max_dt
-        self.implicit = NewmarkNewton(self) if integrator == "newmark" else None
+        self.implicit = NewmarkNewton(self, spectral_radius) if integrator == "newmark" else None
         self.accelerations()
 
     # ------------------------------------------------------------------ the step

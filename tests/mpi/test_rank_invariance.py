@@ -84,10 +84,12 @@ CASES = {
     "tissue": ["tissue_compression_2d", "--set", "resolution=8",
                "--set", "particles.2.motion.table=[[0,0,0,0],[0.008,0,-0.005,0]]"],
     # a finite-element gate coupled to the water: its markers move with the structure every rank
-    # steps, their forces gathered and reduced onto its nodes in marker order
+    # steps (Newmark-Newton: its sparse LU the same on every replica), their forces gathered and
+    # reduced onto its nodes in marker order
     "fsi": ["elastic_gate_2d", "--set", "resolution=25"],
-    # ... the gate stepped implicitly: Newmark-Newton, its sparse LU the same on every replica
-    "fsi_newmark": ["elastic_gate_2d", "--set", "resolution=25", "--set", "particles.3.integrator=newmark"],
+    # ... the gate sub-cycled in explicit steps instead
+    "fsi_explicit": ["elastic_gate_2d", "--set", "resolution=25",
+                     "--set", "particles.3.integrator=central_difference"],
     # a piston moved by its prescribed motion: moving dummy particles migrate, wall model with a_w
     "moving_walls": ["wave_maker_2d", "--set", "resolution=8", "--set", "output.start=0",
                      "--set", "particles.2.motion.period=0.2", "--set", "particles.2.motion.ramp=0"],

@@ -1,6 +1,7 @@
 """The structure's implicit steps (sph_mpi.structure.newmark): the tangent stiffness against the
 internal force's own derivative, the static equilibrium of a cantilever against beam theory,
-Newmark's energy and stability at steps far past the explicit limit, and Turek & Hron's CSM3."""
+Newmark's energy and stability at steps far past the explicit limit, generalized-alpha's
+damping of the unresolved modes, and Turek & Hron's CSM3."""
 
 import numpy as np
 import pytest
@@ -83,6 +84,37 @@ def test_newmark_stays_stable_and_keeps_a_free_vibration_s_energy_past_the_expli
     assert s.advance(3.5 * dt) == 4
 
 
+@pytest.mark.parametrize("rho", [None, 1.0, 0.5, 0.0])
+def test_generalized_alpha_damps_what_a_step_cannot_resolve_and_keeps_what_it_can(rho):
+    """Chung & Hulbert's generalized-alpha with spectral radius rho at infinite frequency (None:
+    the trapezoidal rule). The plate swinging gently (linear), at 2000 times its stable step (every
+    mode unresolved): rho 1 and None keep its energy to 1e-6; rho 0.5 takes it below 1e-2 of its
+    start in 6 steps (measured 5.8e-3, each step's ratio falling towards rho^2) and rho 0 below
+    1e-3 in 2 (9.8e-4). At half the stable step (every mode resolved) over 4000 steps: rho 0.5
+    loses under 0.5 % (0.23 %), rho 0 under 2 % (1.5 %), the damping left on the resolved modes."""
+    def energies(factor, steps):
+        mesh = rectangle([0.0, 0.0], [0.3, 0.1], 6, 2)
+        s = Structure(mesh, 1000.0, 1.0e6, 0.3, clamped=mesh.sets["left"], integrator="newmark",
+                      spectral_radius=rho)
+        s.v[:, 1] = 0.001 * mesh.nodes[:, 0] / 0.3
+        s.v[s.clamped] = 0.0
+        e0 = s.kinetic_energy() + s.strain_energy
+        dt, e = factor * s.stable_dt(), []
+        for _ in range(steps):
+            s.step(dt)
+            e.append((s.kinetic_energy() + s.strain_energy) / e0)
+        return np.array(e)
+
+    unresolved = energies(2000, 6)
+    if rho is None or rho == 1.0:
+        assert np.abs(unresolved - 1.0).max() < 1e-6, unresolved
+        return
+    assert np.all(np.diff(unresolved) < 0)
+    assert unresolved[5 if rho == 0.5 else 1] < (1e-2 if rho == 0.5 else 1e-3), unresolved
+    resolved = energies(0.5, 4000)
+    assert 1.0 - resolved.min() < (0.005 if rho == 0.5 else 0.02) and resolved.max() <= 1.0 + 1e-9, resolved.min()
+
+
 def test_turek_and_hron_csm3_in_newmark_steps():
     """CSM3 at 18 x 1 Q9 in Newmark steps of 5 ms (the explicit stable step is 0.1 ms): frequency
     within 2 % and mean and amplitude within 5 % of the paper (measured +0.07 %, x +0.60 %, y +1.05 /
@@ -90,21 +122,26 @@ def test_turek_and_hron_csm3_in_newmark_steps():
     from sph_mpi.reference.solids import csm3_errors
     from sph_mpi.structure.csm import run_csm3
 
-    run = run_csm3(18, 1, integrator="newmark", dt=0.005, samples=0.005)
-    err = csm3_errors(run.t, run.ux, run.uy)
-    assert abs(err["error_frequency"]) < 0.02, err
-    for k in ("error_x_mean", "error_x_amplitude", "error_y_mean", "error_y_amplitude"):
-        assert abs(err[k]) < 0.05, (k, err)
-    assert run.structure.implicit.iterations < 8 * run.steps
+    for rho in (None, 0.5):  # generalized-alpha at rho 0.5: +0.06 %, x +0.56 %, y +0.89 / -1.26 %
+        run = run_csm3(18, 1, integrator="newmark", dt=0.005, samples=0.005, spectral_radius=rho)
+        err = csm3_errors(run.t, run.ux, run.uy)
+        assert abs(err["error_frequency"]) < 0.02, err
+        for k in ("error_x_mean", "error_x_amplitude", "error_y_mean", "error_y_amplitude"):
+            assert abs(err[k]) < 0.05, (k, err)
+        assert run.structure.implicit.iterations < 8 * run.steps
 
 
 def test_a_step_newton_cannot_finish_says_so_and_bad_options_are_refused():
     mesh = rectangle([0.0, 0.0], [0.3, 0.1], 3, 1)
     s = Structure(mesh, 1000.0, 1.0e6, 0.3, clamped=mesh.sets["left"], gravity=(0.0, -9.81), integrator="newmark")
     s.implicit.max_iterations = 1
-    with pytest.raises(RuntimeError, match="did not converge in 1 iterations .a Newmark step at t = 0 s.: a shorter"):
+    with pytest.raises(RuntimeError, match="did not converge in 1 iterations .an implicit step at t = 0 s.: a shorter"):
         s.step(0.05)
     with pytest.raises(ValueError, match="integrator 'implicit' is not one of central_difference, newmark"):
         Structure(mesh, 1000.0, 1.0e6, 0.3, integrator="implicit")
     with pytest.raises(ValueError, match="max_dt must be > 0"):
         Structure(mesh, 1000.0, 1.0e6, 0.3, integrator="newmark", max_dt=0.0)
+    with pytest.raises(ValueError, match="spectral_radius must be in .0, 1., not 1.5"):
+        Structure(mesh, 1000.0, 1.0e6, 0.3, integrator="newmark", spectral_radius=1.5)
+    with pytest.raises(ValueError, match="spectral_radius is the implicit integrator's"):
+        Structure(mesh, 1000.0, 1.0e6, 0.3, spectral_radius=0.5)
