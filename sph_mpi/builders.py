@@ -173,9 +173,11 @@ class StructureMarkers(Builder):
             self.mesh = structure_mesh(spec)
         except ValueError as exc:
             raise CaseError(f"particles: structure: {exc}") from None
-        for name in spec["clamp"] or []:
+        named = [("clamp", name) for name in spec["clamp"] or []]
+        named += [("driven.nodes", spec["driven"]["nodes"])] if "driven" in spec else []
+        for key, name in named:
             if name not in self.mesh.sets:
-                raise CaseError(f"particles: structure: clamp {name!r} is not a node set of its mesh "
+                raise CaseError(f"particles: structure: {key} {name!r} is not a node set of its mesh "
                                 f"({', '.join(sorted(self.mesh.sets)) or 'it has none'})")
         self.markers = InterfaceMarkers(self.mesh, dx)  # found when first counted: after the admission's floor
         self.rho0, self.pb = physics["eos"]["rho0"], physics["eos"]["background_pressure"]

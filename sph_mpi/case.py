@@ -240,6 +240,10 @@ def _cross_checks(c: dict) -> None:
                       "physics.transport_velocity's")
             if sum(x["type"] == "structure" for x in c["particles"]) > 1:
                 _fail(where, "one structure per case")
+            if "driven" in b:
+                _check_motion(b["driven"]["motion"], f"{where}.driven.motion")
+                if b["driven"]["nodes"] in (b["clamp"] or []):
+                    _fail(f"{where}.driven.nodes", f"{b['driven']['nodes']!r} is also clamped")
     if not kinds & {"fluid_block", "taylor_green", *GAS_BUILDERS, *SOLID_BUILDERS}:
         _fail("particles", "the case has no fluid (add a fluid_block or another fluid builder)")
     kappa = {"cubic_spline": 2.0, "quintic_spline": 3.0}.get(ph["kernel"], 2.0)

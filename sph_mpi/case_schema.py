@@ -123,6 +123,12 @@ BUILDERS = {
         "clamp": Spec("strs", None, "node sets held fixed (rectangle: left, right, bottom, top; Gmsh: its groups)",
                       nullable=True),
         "damping": Spec("float", 0.0, "mass-proportional damping c (1/s)", check=non_negative),
+        "driven": Section({
+            "nodes": Spec("str", doc="the node set moved (rectangle: left, right, bottom, top; Gmsh: its groups)"),
+            "motion": Section(MOTION.keys, "x(t) = c + d(t) + R(theta(t)) (X - c), c the node set's centre unless "
+                              "given (sph_mpi.motion)"),
+        }, "a prescribed displacement: a node set moved rigidly by a law, its velocity and acceleration the law's",
+            optional=True),
         "integrator": Spec("str", "central_difference", "central_difference: explicit, sub-cycled at its stable "
                            "step; newmark: implicit average acceleration with Newton's method, for a structure "
                            "too stiff for explicit sub-steps (sph_mpi.structure.newmark)",

@@ -40,6 +40,7 @@ import numpy as np
 from numba import njit
 
 from .fields import WALL
+from .motion import PrescribedMotion
 from .stages import Stage
 from .structure.elements import locate
 from .structure.mesh import Mesh, read_gmsh, rectangle
@@ -59,9 +60,14 @@ def coupled_structure(spec: dict, mesh: Mesh, markers: "InterfaceMarkers", gravi
     """The structure of a case's ``structure`` entry, at rest, under the case's gravity."""
     sets = [mesh.sets[name] for name in spec["clamp"] or []]
     clamped = np.unique(np.concatenate(sets)) if sets else np.zeros(0, np.int64)
+    driven = None
+    if "driven" in spec:  # a node set moved by a prescribed law, about its centre by default
+        nodes = np.unique(mesh.sets[spec["driven"]["nodes"]])
+        law = PrescribedMotion(spec["driven"]["motion"], 2, mesh.nodes[nodes].mean(axis=0))
+        driven = (nodes, law.place)
     structure = Structure(mesh, spec["rho0"], spec["youngs_modulus"], spec["poisson_ratio"], model=spec["model"],
                           clamped=clamped, gravity=gravity, damping=spec["damping"], integrator=spec["integrator"],
-                          max_dt=spec["max_dt"], spectral_radius=spec["spectral_radius"])
+                          max_dt=spec["max_dt"], spectral_radius=spec["spectral_radius"], driven=driven)
     return CoupledStructure(structure, markers)
 
 

@@ -186,10 +186,15 @@ class NewmarkNewton:
 
         base = s.x.copy()  # x_(n+1-alpha_f) = x + (1 - alpha_f) (dt v + w)
         base.reshape(-1)[ff] += (1.0 - af) * dt * v0
+        if len(s.driven):  # the driven nodes' x+ is their law's
+            driven = s.driven_state(s.t + dt)
+            base[s.driven] = (1.0 - af) * driven[0] + af * s.x[s.driven]
         starts = [0.5 * dt * dt * a0, np.zeros(len(ff))]
         diagonal = m * ((1.0 - am) / (beta * dt * dt) + c * (1.0 - af) * gamma / (beta * dt))
         w = self._newton(s, base, starts, residual, diagonal, "an implicit step", 1.0 - af)
         a = a_new(w)
+        if len(s.driven):
+            s.x[s.driven], s.v[s.driven], s.a[s.driven] = driven
         if af != 0.0:  # f_int and the strain energy at the end of the step, not at the interior point
             s.x.reshape(-1)[ff] += dt * v0 + w
             s.strain_energy = s.internal_force_at(s.x, s.f_int)
@@ -217,8 +222,8 @@ def rule(spectral_radius: float | None) -> tuple[float, float, float, float]:
 
 
 def static_equilibrium(s) -> int:
-    """Structure s at rest where f_int(x) = f_ext + M g (v = a = 0), by Newton's method from its
-    present x; returns the iterations taken."""
+    """Structure s at rest where f_int(x) = f_ext + M g (v = a = 0), its driven nodes where their
+    law has them at s.t, by Newton's method from its present x; returns the iterations taken."""
     solver = NewmarkNewton(s)
     ff = solver.free_dof
     m = solver.mass
@@ -227,6 +232,7 @@ def static_equilibrium(s) -> int:
     def residual(w, f_int):
         return f_int - load, max(np.abs(f_int).max(), np.abs(load).max(), 1e-300)
 
+    s.impose(s.t)
     s.x.reshape(-1)[ff] += solver._newton(s, s.x.copy(), [np.zeros(len(ff))], residual, np.zeros(len(ff)),
                                           "the static equilibrium")
     s.v[:] = 0.0

@@ -15,9 +15,10 @@ Time stepping, the leapfrog the particles use (kick-drift-kick, explicit central
     v += a dt / 2;  x += v dt;  a = (f_ext - f_int(x)) / m + g - c v;  v += a dt / 2
 
 with mass-proportional damping c (1/s; 0: none) on the half-kicked v. Clamped nodes keep x = X,
-v = 0. The stable step is 2 / omega_max of the linearised structure at rest, omega_max^2 the
-largest eigenvalue of M^-1 K found by power iteration on the internal force's directional
-derivative, times a safety factor (:meth:`Structure.stable_dt`); :meth:`Structure.advance`
+v = 0; driven nodes follow a law x, v, a of (X, t) given by the caller (a prescribed
+displacement), set after each drift and kick. The stable step is 2 / omega_max of the
+linearised structure at rest, omega_max^2 the largest eigenvalue of M^-1 K found by power
+iteration on the internal force's directional derivative, times a safety factor (:meth:`Structure.stable_dt`); :meth:`Structure.advance`
 sub-cycles a longer step. ``integrator="newmark"`` steps it implicitly instead (:mod:`.newmark`:
 average acceleration, Newton's method; or Chung & Hulbert's generalized-alpha with
 ``spectral_radius``), with no stability limit: one step of any length, or sub-steps no longer
@@ -63,7 +64,7 @@ class Structure:
     def __init__(self, mesh: Mesh, rho0: float, youngs_modulus: float, poisson_ratio: float,
                  model: str = "st_venant_kirchhoff", clamped=(), gravity=(0.0, 0.0), damping: float = 0.0,
                  safety: float = 0.9, integrator: str = "central_difference", max_dt: float | None = None,
-                 spectral_radius: float | None = None):
+                 spectral_radius: float | None = None, driven=None):
         if model not in MODELS:
             raise ValueError(f"structure: model {model!r} is not one of {', '.join(MODELS)}")
         if integrator not in INTEGRATORS:
@@ -86,12 +87,19 @@ class Structure:
         self.clamped = np.asarray(clamped, np.int64)
         self.free = np.ones(n, bool)
         self.free[self.clamped] = False
+        # driven nodes: (nodes, place), place(X, t) -> x, v, a of those nodes at t
+        self.driven = np.zeros(0, np.int64) if driven is None else np.asarray(driven[0], np.int64)
+        self._place = None if driven is None else driven[1]
+        if np.any(~self.free[self.driven]):
+            raise ValueError("structure: a node is both clamped and driven")
+        self.free[self.driven] = False
         self.gravity, self.damping, self.safety = np.asarray(gravity, float), float(damping), float(safety)
         self.strain_energy = 0.0
         self.t = 0.0
         self._dt = None
         self.integrator, self.max_dt = integrator, max_dt
         self.implicit = NewmarkNewton(self, spectral_radius) if integrator == "newmark" else None
+        self.impose(0.0)
         self.accelerations()
 
     # ------------------------------------------------------------------ the step
@@ -99,11 +107,24 @@ class Structure:
         """f_int(x) into ``out``; returns the strain energy at x."""
         return internal_forces(x, self.mesh.elements, self.grad, self.weight, self.model, self.lam, self.mu, out)
 
+    def driven_state(self, t: float):
+        """x, v, a of the driven nodes at t (their law's)."""
+        return self._place(self.X[self.driven], t)
+
+    def impose(self, t: float) -> None:
+        """The driven nodes where their law has them at t (nothing without driven nodes)."""
+        if len(self.driven):
+            x, v, a = self.driven_state(t)
+            self.x[self.driven], self.v[self.driven], self.a[self.driven] = x, v, a
+
     def accelerations(self) -> None:
-        """a of the free nodes from f_ext, f_int(x), gravity and the damping of v; 0 where clamped."""
+        """a of the free nodes from f_ext, f_int(x), gravity and the damping of v; 0 where clamped,
+        the law's where driven."""
         self.strain_energy = self.internal_force_at(self.x, self.f_int)
         self.a[:] = (self.f_ext - self.f_int) / self.mass[:, None] + self.gravity - self.damping * self.v
         self.a[~self.free] = 0.0
+        if len(self.driven):
+            self.a[self.driven] = self.driven_state(self.t)[2]
 
     def step(self, dt: float) -> None:
         """One step of dt: central differences (kick, drift, forces, kick), or Newmark's."""
@@ -112,9 +133,11 @@ class Structure:
             return
         self.v += 0.5 * dt * self.a
         self.x += dt * self.v
+        self.t += dt
+        self.impose(self.t)
         self.accelerations()
         self.v += 0.5 * dt * self.a
-        self.t += dt
+        self.impose(self.t)
 
     def advance(self, dt: float) -> int:
         """Advance by dt in equal sub-steps no longer than the stable step (Newmark: than max_dt, or

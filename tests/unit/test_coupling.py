@@ -84,3 +84,31 @@ def test_the_structure_steps_to_each_time_asked_once_and_a_checkpoint_restores_i
     wrong = dict(saved, structure_x=saved["structure_x"][:-1])
     with pytest.raises(ValueError, match="nodes"):
         b.restore_checkpoint(wrong)
+
+
+def test_a_case_drives_a_node_set_of_its_structure_by_a_prescribed_law():
+    """``driven: {nodes, motion}`` of a case's structure: the set follows the motion's law (the
+    walls' laws, sph_mpi.motion) in x, v and a, about the set's centre; a misnamed set, a set both
+    clamped and driven and a motion short of its parameters are refused by name."""
+    from sph_mpi.builders import StructureMarkers
+    from sph_mpi.case import load_case
+    from sph_mpi.coupling import coupled_structure
+    from sph_mpi.errors import CaseError
+
+    law = "{nodes: bottom, motion: {type: sinusoidal, amplitude: [0.002, 0.0], period: 0.01}}"
+    case = load_case("elastic_gate_2d", ["resolution=25", f"particles.3.driven={law}"])
+    spec = case["particles"][3]
+    built = StructureMarkers(spec, 0.004, case["physics"])
+    coupled = coupled_structure(spec, built.mesh, built.markers, (0.0, -9.81))
+    coupled.advance_to(0.003)
+    s, w = coupled.structure, 2 * np.pi / 0.01
+    bottom = np.unique(built.mesh.sets["bottom"])
+    assert np.array_equal(np.sort(s.driven), bottom)
+    assert np.allclose(s.x[bottom] - s.X[bottom], [0.002 * np.sin(w * 0.003), 0.0], rtol=0, atol=1e-15)
+    assert np.allclose(s.v[bottom], [0.002 * w * np.cos(w * 0.003), 0.0], rtol=0, atol=1e-12)
+    with pytest.raises(CaseError, match="driven.nodes 'bottm' is not a node set of its mesh"):
+        StructureMarkers(dict(spec, driven=dict(spec["driven"], nodes="bottm")), 0.004, case["physics"])
+    with pytest.raises(CaseError, match="driven.nodes: 'top' is also clamped"):
+        load_case("elastic_gate_2d", [f"particles.3.driven={law.replace('bottom', 'top')}"])
+    with pytest.raises(CaseError, match="driven.motion.period: is required for a sinusoidal motion"):
+        load_case("elastic_gate_2d", [f"particles.3.driven={law.replace(', period: 0.01', '')}"])

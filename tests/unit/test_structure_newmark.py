@@ -145,3 +145,47 @@ def test_a_step_newton_cannot_finish_says_so_and_bad_options_are_refused():
         Structure(mesh, 1000.0, 1.0e6, 0.3, integrator="newmark", spectral_radius=1.5)
     with pytest.raises(ValueError, match="spectral_radius is the implicit integrator's"):
         Structure(mesh, 1000.0, 1.0e6, 0.3, spectral_radius=0.5)
+
+
+def _affine(G):
+    """A driven law x = (I + t G) X: v = G X, a = 0."""
+    def place(X, t):
+        return X + t * X @ G.T, X @ G.T, np.zeros_like(X)
+    return place
+
+
+@pytest.mark.parametrize("model", ["st_venant_kirchhoff", "neo_hookean"])
+def test_a_driven_boundary_deforms_the_body_homogeneously_at_rest(model):
+    """The patch test through prescribed displacements: every boundary node driven by x = F X
+    (F = I + G, a stretch with shear), the interior at static equilibrium lands on F X (a
+    homogeneous deformation solves both laws exactly), to 1e-12 of the body's size."""
+    mesh = rectangle([0.0, 0.0], [0.3, 0.1], 4, 2)
+    edge = np.unique(np.concatenate([mesh.sets[k] for k in ("left", "right", "bottom", "top")]))
+    G = np.array([[0.05, 0.02], [0.01, -0.03]])
+    s = Structure(mesh, 1000.0, 1.0e6, 0.3, model=model, driven=(edge, _affine(G)))
+    s.t = 1.0
+    static_equilibrium(s)
+    assert np.abs(s.x - (s.X + s.X @ G.T)).max() < 1e-12 * 0.3
+
+
+@pytest.mark.parametrize("integrator", ["central_difference", "newmark"])
+def test_driven_nodes_follow_their_law_in_either_integrator(integrator):
+    """A cantilever whose clamped end is instead driven (x = X + d(t), d a slow sinusoid): after
+    any number of steps the driven nodes hold their law's x, v and a exactly, and the free ones
+    are set swinging (the tip moves)."""
+    mesh = rectangle([0.0, 0.0], [0.3, 0.02], 6, 1)
+
+    def place(X, t):
+        w, one = 2 * np.pi * 2.0, np.ones((len(X), 1))
+        return (X + one * [0.0, 0.01 * np.sin(w * t)], one * [0.0, 0.01 * w * np.cos(w * t)],
+                one * [0.0, -0.01 * w * w * np.sin(w * t)])
+
+    s = Structure(mesh, 1000.0, 1.0e6, 0.3, driven=(mesh.sets["left"], place), integrator=integrator)
+    for _ in range(50):
+        s.advance(0.002)
+    x, v, a = place(s.X[s.driven], s.t)
+    assert np.array_equal(s.x[s.driven], x) and np.array_equal(s.v[s.driven], v) and np.array_equal(s.a[s.driven], a)
+    tip = mesh.nearest_node([0.3, 0.01])
+    assert abs(s.displacement(tip)[1]) > 1e-3
+    with pytest.raises(ValueError, match="both clamped and driven"):
+        Structure(mesh, 1000.0, 1.0e6, 0.3, clamped=mesh.sets["left"], driven=(mesh.sets["left"], place))
