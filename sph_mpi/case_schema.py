@@ -391,7 +391,7 @@ REFERENCE = Section({
                           "riemann", "sedov", "noh", "cavity", "wavemaker", "rheology_channel", "womersley",
                           "oscillating_plate", "rubber_rings", "plate_impact", "rod_impact",
                           "taylor_bar", "turek_hron_csm", "evrard", "polytrope", "shu", "jeans",
-                          "tissue_compression", "elastic_gate"]),
+                          "tissue_compression", "elastic_gate", "elastic_obstacle"]),
     "time": Spec("float", None, "compare at this time (default: the last snapshot)", check=positive, nullable=True),
     "window": Spec("floats", None, "the part of the domain along x compared (riemann: the tube between the "
                    "two discontinuities)", length=2, nullable=True),

@@ -73,8 +73,9 @@ PLANS = {
     "taylor_bar_3d": _plan((4, 6, 8), (8, 12, 16)),
     "turek_hron_csm3_2d": _plan((4, 6, 10), (10, 14, 20)),
     "tissue_compression_2d": _plan((16, 24, 32), (24, 32, 40)),
-    # at 25 (one marker through the gate) water leaks past the clamp; at 100 the coupling fails at t = 0.167 s
+    # at 25 (one marker through the gate) water leaks past the clamp
     "elastic_gate_2d": _plan((40, 50, 64), (50, 64, 100)),
+    "elastic_obstacle_2d": _plan((37, 49, 73), (49, 73, 110)),  # 3 .. 9 markers through the obstacle
     "evrard_3d": _plan((8, 10, 12), (10, 16, 24)),  # 268 .. 7.2k particles
     "polytrope_3d": _plan((8, 10, 12), (10, 16, 24)),
     "shu_collapse_3d": _plan((12, 16, 20), (16, 24, 32)),  # 900 .. 17k particles

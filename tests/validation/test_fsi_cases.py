@@ -75,3 +75,18 @@ def test_the_elastic_gate_against_the_experiment(tmp_path):
     err = evaluate(case, out)
     assert abs(err["error_peak_x"]) < 0.10, err
     assert err["error_rms_x"] < 0.15 and err["error_rms_y"] < 0.15, err
+
+
+def test_a_dam_break_bends_the_elastic_obstacle_as_the_published_computations_do(tmp_path):
+    """Walhorn et al.'s (2005) obstacle (``elastic_obstacle_2d``, dx 2 mm, neo-Hookean, Newmark
+    steps) to t = 0.3 s, its first swing: the top corner's largest displacement within the two
+    published computations' range (Meduri et al. 2018: 0.0491 m; Ryzhakov et al. 2010: 0.0410 m,
+    both near 0.235 s) widened by 10 % of their mean on either side (measured 0.0448 m at 0.236 s),
+    at a time within 0.02 s of theirs, and the structure's energy equal to the load's work."""
+    case, out = run_case(tmp_path, "elastic_obstacle_2d", "time.end=0.3", "output.every=0.1")
+    err = evaluate(case, out)
+    low, high, mean = 0.0410, 0.0491, 0.5 * (0.0410 + 0.0491)
+    assert low - 0.1 * mean < err["peak_x"] < high + 0.1 * mean, err
+    assert abs(err["peak_x_time"] - 0.235) < 0.02, err
+    st = _summary(out)["structure"]
+    assert st["integrator"] == "newmark" and abs(st["energy_gained"] / st["work_by_fluid"] - 1.0) < 0.005, st
