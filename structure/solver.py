@@ -18,8 +18,8 @@ with mass-proportional damping c (1/s; 0: none) on the half-kicked v. Clamped no
 v = 0; driven nodes follow a law x, v, a of (X, t) given by the caller (a prescribed
 displacement), set after each drift and kick. The stable step is 2 / omega_max of the
 linearised structure at rest, omega_max^2 the largest eigenvalue of M^-1 K found by power
-iteration on the internal force's directional derivative, times a safety factor (:meth:`Structure.stable_dt`); :meth:`Structure.advance`
-sub-cycles a longer step. ``integrator="newmark"`` steps it implicitly instead (:mod:`.newmark`:
+iteration on the internal force's directional derivative, times a safety factor
+(:meth:`Structure.stable_dt`); :meth:`Structure.advance` sub-cycles a longer step. ``integrator="newmark"`` steps it implicitly instead (:mod:`.newmark`:
 average acceleration, Newton's method; or Chung & Hulbert's generalized-alpha with
 ``spectral_radius``), with no stability limit: one step of any length, or sub-steps no longer
 than ``max_dt``.
