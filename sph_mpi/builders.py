@@ -166,7 +166,8 @@ class StructureMarkers(Builder):
     kind = WALL
 
     def __init__(self, spec, dx, physics):
-        from .coupling import InterfaceMarkers, structure_mesh
+        from .coupling import InterfaceMarkers, ParticleMarkers, structure_mesh
+        from .kernels import get_kernel
 
         self.spec = spec
         try:
@@ -179,7 +180,9 @@ class StructureMarkers(Builder):
             if name not in self.mesh.sets:
                 raise CaseError(f"particles: structure: {key} {name!r} is not a node set of its mesh "
                                 f"({', '.join(sorted(self.mesh.sets)) or 'it has none'})")
-        self.markers = InterfaceMarkers(self.mesh, dx)  # found when first counted: after the admission's floor
+        particles = spec["formulation"] == "total_lagrangian_sph"  # the markers are the structure's particles
+        self.markers = (ParticleMarkers if particles else InterfaceMarkers)(self.mesh, dx)  # found when first counted
+        self.kernel, self.h = get_kernel(physics["kernel"], 2), physics["h_factor"] * dx  # a particle structure's
         self.rho0, self.pb = physics["eos"]["rho0"], physics["eos"]["background_pressure"]
         self.motion = spec  # it moves (a body code), by the structure's motion, not a prescribed one
         self.body = 0       # set by make_builders

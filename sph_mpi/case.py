@@ -240,6 +240,11 @@ def _cross_checks(c: dict) -> None:
                       "physics.transport_velocity's")
             if sum(x["type"] == "structure" for x in c["particles"]) > 1:
                 _fail(where, "one structure per case")
+            if b["formulation"] == "total_lagrangian_sph" and (b["gmsh"] or b["integrator"] != "central_difference"
+                                                               or "driven" in b or b["max_dt"]
+                                                               or b["spectral_radius"] is not None):
+                _fail(f"{where}.formulation", "a particle structure fills a rectangle, clamped by its sides, in "
+                      "explicit sub-steps (no gmsh, driven, max_dt, spectral_radius; integrator: central_difference)")
             if "driven" in b:
                 _check_motion(b["driven"]["motion"], f"{where}.driven.motion")
                 if b["driven"]["nodes"] in (b["clamp"] or []):

@@ -139,6 +139,17 @@ BUILDERS = {
                                 "value rho in [0, 1], Chung & Hulbert's generalized-alpha, which damps the modes a "
                                 "step does not resolve to rho a step", nullable=True,
                                 check=lambda v: None if 0.0 <= v <= 1.0 else "must be in [0, 1]"),
+        "formulation": Spec("str", "finite_element", "finite_element: Q9 elements of the mesh; total_lagrangian_sph: "
+                            "particles on the fluid's lattice in a rectangle, its markers themselves, with the "
+                            "fluid's kernel and h (sph_mpi.particle_structure; central_difference only)",
+                            choices=["finite_element", "total_lagrangian_sph"]),
+        "sph": Section({
+            "hourglass": Spec("float", 10.0, "alpha_HG of the hourglass control (Ganzenmueller 2015); 0: none",
+                              check=non_negative),
+            "alpha": Spec("float", 1.0, "the artificial viscosity's linear coefficient (Monaghan 1992)",
+                          check=non_negative),
+            "beta": Spec("float", 1.0, "its quadratic coefficient", check=non_negative),
+        }, "formulation total_lagrangian_sph: the total-Lagrangian solid's remedies (physics.hyperelastic)"),
     }, "a finite-element structure coupled to the liquid (2D, physics.scheme: wcsph; sph_mpi.coupling): interface "
        "markers on the fluid's lattice fill it and are moving dummy walls, the fluid's force on them loads its nodes"),
     "taylor_green": Section({

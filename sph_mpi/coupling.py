@@ -33,6 +33,7 @@ fluid's evaluation there.
 
 from __future__ import annotations
 
+import math
 import time
 from functools import cached_property
 
@@ -56,8 +57,12 @@ def structure_mesh(spec: dict) -> Mesh:
     return rectangle(r["lo"], r["hi"], r["nx"], r["ny"])
 
 
-def coupled_structure(spec: dict, mesh: Mesh, markers: "InterfaceMarkers", gravity) -> "CoupledStructure":
-    """The structure of a case's ``structure`` entry, at rest, under the case's gravity."""
+def coupled_structure(spec: dict, mesh: Mesh, markers: "InterfaceMarkers", gravity, kernel=None, h: float = 0.0,
+                      cfl: float = 0.25) -> "CoupledStructure":
+    """The structure of a case's ``structure`` entry, at rest, under the case's gravity: finite
+    elements, or (``formulation: total_lagrangian_sph``) particles of the fluid's kernel and h."""
+    if spec["formulation"] == "total_lagrangian_sph":
+        return CoupledStructure(_particle_structure(spec, mesh, markers, gravity, kernel, h, cfl), markers)
     sets = [mesh.sets[name] for name in spec["clamp"] or []]
     clamped = np.unique(np.concatenate(sets)) if sets else np.zeros(0, np.int64)
     driven = None
@@ -69,6 +74,21 @@ def coupled_structure(spec: dict, mesh: Mesh, markers: "InterfaceMarkers", gravi
                           clamped=clamped, gravity=gravity, damping=spec["damping"], integrator=spec["integrator"],
                           max_dt=spec["max_dt"], spectral_radius=spec["spectral_radius"], driven=driven)
     return CoupledStructure(structure, markers)
+
+
+def _particle_structure(spec: dict, mesh: Mesh, markers: "ParticleMarkers", gravity, kernel, h: float, cfl: float):
+    """The particles of :mod:`sph_mpi.particle_structure`: the markers, then the clamped layers."""
+    from .particle_structure import ParticleStructure, structure_particles
+
+    layers = math.ceil(kernel.support(h) / markers.dx - 1e-9)
+    X, clamped = structure_particles(markers.lo, markers.counts, markers.dx, layers, spec["clamp"] or [])
+    if not np.array_equal(X[:len(markers)], markers.x0):
+        raise ValueError("a particle structure fills a rectangle: some lattice point of its box is outside its mesh")
+    sph = spec["sph"]
+    return ParticleStructure(X, clamped, markers.dx, kernel, h, spec["rho0"], spec["youngs_modulus"],
+                             spec["poisson_ratio"], model=spec["model"], hourglass=sph["hourglass"],
+                             alpha=sph["alpha"], beta=sph["beta"], gravity=gravity, damping=spec["damping"], cfl=cfl,
+                             region=mesh)
 
 
 class InterfaceMarkers:
@@ -113,6 +133,19 @@ class InterfaceMarkers:
         """f_a = sum_m N_a F_m over the markers ``which`` taken in increasing marker number."""
         f = np.zeros((n_nodes, 2))
         _nodal_load(np.argsort(which, kind="stable"), which, np.ascontiguousarray(force, float), self.nodes, self.N, f)
+        return f
+
+
+class ParticleMarkers(InterfaceMarkers):
+    """The markers of a particle structure (:mod:`sph_mpi.particle_structure`): marker p is the
+    structure's particle p, so it moves as that particle and its force loads that particle alone."""
+
+    def interpolate(self, nodal: np.ndarray, which: np.ndarray) -> np.ndarray:
+        return nodal[which]
+
+    def nodal_load(self, which: np.ndarray, force: np.ndarray, n_nodes: int) -> np.ndarray:
+        f = np.zeros((n_nodes, 2))
+        f[which] = force
         return f
 
 
@@ -165,12 +198,18 @@ class CoupledStructure:
         gained = self.energy() - self.energy_start if self.energy_start is not None else 0.0
         implicit = {} if s.implicit is None else {"newton_iterations": s.implicit.iterations,
                                                   "factorisations": s.implicit.factorisations}
-        return {"nodes": len(s.x), "elements": len(s.mesh.elements), "markers": len(self.markers),
+        return {"formulation": s.formulation, **self._sizes(), "markers": len(self.markers),
                 "integrator": s.integrator, **implicit,
                 "stable_dt": s.stable_dt(), "substeps": self.substeps, "seconds": self.seconds,
                 "share_of_stepping": self.seconds / stepping_seconds if stepping_seconds > 0 else None,
                 "energy_gained": gained, "work_by_fluid": self.work,
                 "force_on_structure": s.f_ext.sum(axis=0).tolist()}
+
+    def _sizes(self) -> dict:
+        s = self.structure
+        if s.formulation == "finite_element":
+            return {"nodes": len(s.x), "elements": len(s.mesh.elements)}
+        return {"particles": len(s.x), "clamped_particles": int((~s.free).sum())}
 
     def place(self, x0: np.ndarray, t: float):
         self.advance_to(t)
@@ -195,8 +234,11 @@ class CoupledStructure:
     def mesh_state(self) -> dict:
         """The structure in a snapshot, as a mesh: its nodes where they are, the Q9 elements (Gmsh's
         and VTK's node order), and per node the displacement x - X, the velocity and the fluid's
-        force on it (N per metre in 2D: the load the structure was stepped under)."""
+        force on it (N per metre in 2D: the load the structure was stepped under). A particle
+        structure has no mesh: its free particles are the markers, in the snapshot's particles."""
         s = self.structure
+        if s.formulation != "finite_element":
+            return {}
         return {"structure": {"position": s.x, "elements": s.mesh.elements, "displacement": s.x - s.X,
                               "velocity": s.v, "fluid_force": s.f_ext}}
 
@@ -213,6 +255,9 @@ class CoupledStructure:
         s = self.structure
         stepping = (f"its stable step {s.stable_dt():.3g} s, sub-cycled" if s.implicit is None else
                     "Newmark-Newton steps" + (f" of at most {s.max_dt:.3g} s" if s.max_dt else ", one a fluid step"))
+        if s.formulation != "finite_element":
+            return (f"a total-Lagrangian SPH structure ({len(self.markers)} particles, its interface markers, and "
+                    f"{int((~s.free).sum())} clamped; its stable step {s.stable_dt():.3g} s, sub-cycled)")
         return (f"a finite-element structure ({len(s.mesh.elements)} Q9 elements, {len(s.x)} nodes, "
                 f"{len(self.markers)} interface markers; {stepping})")
 

@@ -297,7 +297,7 @@ def build_solid_scheme(case: dict) -> Scheme:
     return scheme
 
 
-def _moving_walls(builders, dim: int, fields: list, conserved: list, gravity=None) -> MovingWalls | None:
+def _moving_walls(builders, dim: int, fields: list, conserved: list, gravity=None, cfl=0.25) -> MovingWalls | None:
     """The hook that places the wall boxes with a prescribed motion after each drift
     (:mod:`sph_mpi.motion`), or None, and the fields it needs: the body code, the position at
     t = 0 and the prescribed acceleration. It places them before the exchange point and they are
@@ -310,7 +310,8 @@ def _moving_walls(builders, dim: int, fields: list, conserved: list, gravity=Non
             fields.append(f)
         if f not in conserved:
             conserved.append(f)
-    return MovingWalls([coupled_structure(b.spec, b.mesh, b.markers, gravity) if isinstance(b, StructureMarkers)
+    return MovingWalls([coupled_structure(b.spec, b.mesh, b.markers, gravity, b.kernel, b.h, cfl)
+                        if isinstance(b, StructureMarkers)
                         else PrescribedMotion(b.motion, dim, 0.5 * (b.lo + b.hi)) for b in bodies])
 
 
@@ -431,7 +432,7 @@ def build_scheme(case: dict) -> Scheme:
     if materials.several:
         fields.insert(2, "material")
         conserved.insert(2, "material")
-    moving = _moving_walls(builders, dim, fields, conserved, ph["gravity"])
+    moving = _moving_walls(builders, dim, fields, conserved, ph["gravity"], case["time"]["cfl"])
     coupled = next((m for m in moving.motions if isinstance(m, CoupledStructure)), None) if moving else None
     transport = "transport_velocity" in ph
     if transport:

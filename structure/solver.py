@@ -19,10 +19,10 @@ v = 0; driven nodes follow a law x, v, a of (X, t) given by the caller (a prescr
 displacement), set after each drift and kick. The stable step is 2 / omega_max of the
 linearised structure at rest, omega_max^2 the largest eigenvalue of M^-1 K found by power
 iteration on the internal force's directional derivative, times a safety factor
-(:meth:`Structure.stable_dt`); :meth:`Structure.advance` sub-cycles a longer step. ``integrator="newmark"`` steps it implicitly instead (:mod:`.newmark`:
-average acceleration, Newton's method; or Chung & Hulbert's generalized-alpha with
-``spectral_radius``), with no stability limit: one step of any length, or sub-steps no longer
-than ``max_dt``.
+(:meth:`Structure.stable_dt`); :meth:`Structure.advance` sub-cycles a longer step.
+``integrator="newmark"`` steps it implicitly instead (:mod:`.newmark`: average acceleration,
+Newton's method; or Chung & Hulbert's generalized-alpha with ``spectral_radius``), with no
+stability limit: one step of any length, or sub-steps no longer than ``max_dt``.
 """
 
 from __future__ import annotations
@@ -61,6 +61,8 @@ def internal_forces(x, elements, grad, weight, model, lam, mu, force):
 class Structure:
     """A mesh, its material and its boundary conditions, and the state x, v, a of its nodes."""
 
+    formulation = "finite_element"
+
     def __init__(self, mesh: Mesh, rho0: float, youngs_modulus: float, poisson_ratio: float,
                  model: str = "st_venant_kirchhoff", clamped=(), gravity=(0.0, 0.0), damping: float = 0.0,
                  safety: float = 0.9, integrator: str = "central_difference", max_dt: float | None = None,
@@ -78,10 +80,20 @@ class Structure:
         self.mesh, self.rho0, self.model = mesh, float(rho0), MODELS[model]
         self.lam, self.mu = lame(youngs_modulus, poisson_ratio)
         self.grad, self.weight = reference_gradients(mesh.nodes, mesh.elements)
-        n = len(mesh.nodes)
-        self.mass = np.zeros(n)
-        np.add.at(self.mass, mesh.elements, self.rho0 * np.einsum("qa,eq->ea", SHAPE, self.weight))
-        self.X = mesh.nodes.copy()
+        mass = np.zeros(len(mesh.nodes))
+        np.add.at(mass, mesh.elements, self.rho0 * np.einsum("qa,eq->ea", SHAPE, self.weight))
+        self._start(mesh.nodes, mass, clamped, driven, gravity, damping, safety)
+        self.integrator, self.max_dt = integrator, max_dt
+        self.implicit = NewmarkNewton(self, spectral_radius) if integrator == "newmark" else None
+        self.impose(0.0)
+        self.accelerations()
+
+    def _start(self, X, mass, clamped, driven, gravity, damping: float, safety: float) -> None:
+        """The points X at rest, their lumped masses and boundary conditions (what a structure of
+        other points, :class:`sph_mpi.particle_structure.ParticleStructure`, shares)."""
+        n = len(X)
+        self.mass = np.asarray(mass, float)
+        self.X = np.array(X, float)
         self.x, self.v, self.a = self.X.copy(), np.zeros((n, 2)), np.zeros((n, 2))
         self.f_int, self.f_ext = np.zeros((n, 2)), np.zeros((n, 2))
         self.clamped = np.asarray(clamped, np.int64)
@@ -97,14 +109,12 @@ class Structure:
         self.strain_energy = 0.0
         self.t = 0.0
         self._dt = None
-        self.integrator, self.max_dt = integrator, max_dt
-        self.implicit = NewmarkNewton(self, spectral_radius) if integrator == "newmark" else None
-        self.impose(0.0)
-        self.accelerations()
+        self.integrator, self.max_dt, self.implicit = "central_difference", None, None
 
     # ------------------------------------------------------------------ the step
-    def internal_force_at(self, x, out) -> float:
-        """f_int(x) into ``out``; returns the strain energy at x."""
+    def internal_force_at(self, x, out, v=None) -> float:
+        """f_int(x) into ``out``; returns the strain energy at x. (``v``: the velocities of a
+        structure whose internal force depends on them too; the elements' does not.)"""
         return internal_forces(x, self.mesh.elements, self.grad, self.weight, self.model, self.lam, self.mu, out)
 
     def driven_state(self, t: float):
@@ -120,7 +130,7 @@ class Structure:
     def accelerations(self) -> None:
         """a of the free nodes from f_ext, f_int(x), gravity and the damping of v; 0 where clamped,
         the law's where driven."""
-        self.strain_energy = self.internal_force_at(self.x, self.f_int)
+        self.strain_energy = self.internal_force_at(self.x, self.f_int, self.v)
         self.a[:] = (self.f_ext - self.f_int) / self.mass[:, None] + self.gravity - self.damping * self.v
         self.a[~self.free] = 0.0
         if len(self.driven):
@@ -165,10 +175,8 @@ class Structure:
         for _ in range(iterations):
             u /= np.sqrt((u * u).sum())
             eps = 1e-7 * scale
-            internal_forces(self.X + eps * u, self.mesh.elements, self.grad, self.weight, self.model, self.lam,
-                            self.mu, fp)
-            internal_forces(self.X - eps * u, self.mesh.elements, self.grad, self.weight, self.model, self.lam,
-                            self.mu, fm)
+            self.internal_force_at(self.X + eps * u, fp)  # at rest: a rate-dependent part is left out
+            self.internal_force_at(self.X - eps * u, fm)
             w = (fp - fm) / (2.0 * eps) / self.mass[:, None] * self.free[:, None]
             new = float((u * w).sum())
             u = w

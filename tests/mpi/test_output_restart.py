@@ -86,6 +86,10 @@ RESTARTED = {
     # a coupled finite-element gate: the structure's nodes and its load travel in the checkpoint's attributes
     "fsi": ["elastic_gate_2d", "--set", "resolution=25", "--set", "output.every=null",
             "--set", "output.every_steps=20"],
+    # ... the gate as SPH particles: their state in the same attributes, the stable step found again at rest
+    "fsi_sph": ["elastic_gate_2d", "--set", "resolution=50", "--set", "particles.3.integrator=central_difference",
+                "--set", "particles.3.formulation=total_lagrangian_sph", "--set", "output.every=null",
+                "--set", "output.every_steps=20"],
     # a collapsing sphere: the last field (the relative criterion's) and the potential (the budget) travel
     "self_gravity": ["evrard_3d", "--set", "resolution=10", "--set", "physics.self_gravity.criterion=relative",
                      "--set", "output.every=null", "--set", "output.every_steps=20"],
@@ -131,7 +135,7 @@ def test_restart_on_another_rank_count_is_bitwise(tmp_path, name):
         assert "stress" in sa and np.abs(sa["stress"]).max() > 0
     if name == "tissue":  # the platen came down past the threshold in the restarted part: injury in both files
         assert sa["injured"].any() and np.array_equal(sa["injured"], sa["peak_principal_strain"] >= 0.21)
-    if name == "fsi":  # the structure restored and stepped on as it was: its nodes bitwise
+    if name in ("fsi", "fsi_sph"):  # the structure restored and stepped on as it was: its nodes bitwise
         for key in ("structure_x", "structure_v", "structure_f_ext", "structure_t"):
             assert np.array_equal(a.attrs[key], b.attrs[key]), key
         assert np.abs(a.attrs["structure_f_ext"]).max() > 0

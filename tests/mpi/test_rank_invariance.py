@@ -90,6 +90,9 @@ CASES = {
     # ... the gate sub-cycled in explicit steps instead
     "fsi_explicit": ["elastic_gate_2d", "--set", "resolution=25",
                      "--set", "particles.3.integrator=central_difference"],
+    # ... the gate as total-Lagrangian SPH particles, its markers themselves (two through it)
+    "fsi_sph": ["elastic_gate_2d", "--set", "resolution=50", "--set", "particles.3.integrator=central_difference",
+                "--set", "particles.3.formulation=total_lagrangian_sph"],
     # a piston moved by its prescribed motion: moving dummy particles migrate, wall model with a_w
     "moving_walls": ["wave_maker_2d", "--set", "resolution=8", "--set", "output.start=0",
                      "--set", "particles.2.motion.period=0.2", "--set", "particles.2.motion.ramp=0"],

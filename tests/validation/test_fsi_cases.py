@@ -43,21 +43,24 @@ def test_the_markers_carry_the_waters_push_onto_the_gate(tmp_path):
     assert abs(fx / HYDROSTATIC_LOAD - 1.0) < 0.05 and abs(fy) < 0.01 * fx, (fx, fy)
 
 
-@pytest.mark.parametrize("integrator", ["newmark", "central_difference"])
-def test_the_gate_takes_the_work_of_its_load_and_opens(tmp_path, integrator):
-    """At 2 mm (resolution 50) to t = 0.1 s, in Newmark steps and in explicit sub-steps: the
-    structure's kinetic, strain and gravitational energy grows by the load's work within 0.5 %
-    (measured 0.014 % and 0.04 %), and the gate's free end has moved 20 mm or more (measured 25.3
-    and 27.2 mm)."""
-    case, out = run_case(tmp_path, "elastic_gate_2d", "resolution=50", "time.end=0.1",
-                         f"particles.3.integrator={integrator}")
+@pytest.mark.parametrize("variant", ["newmark", "central_difference", "total_lagrangian_sph"])
+def test_the_gate_takes_the_work_of_its_load_and_opens(tmp_path, variant):
+    """At 2 mm (resolution 50) to t = 0.1 s, in Newmark steps, in explicit sub-steps, and as an SPH
+    structure (two particles through it, explicit sub-steps): the structure's kinetic, strain and
+    gravitational energy grows by the load's work within 0.5 % (measured 0.014 %, 0.04 % and
+    -0.008 %, the SPH one's artificial viscosity taking its share), and the gate's free end has
+    moved 20 mm or more (measured 25.3, 27.2 and 40.9 mm: two particles bend far too easily)."""
+    particles = variant == "total_lagrangian_sph"  # else finite elements, in the variant's steps
+    sets = ["particles.3.formulation=total_lagrangian_sph", "particles.3.integrator=central_difference"] \
+        if particles else [f"particles.3.integrator={variant}"]
+    case, out = run_case(tmp_path, "elastic_gate_2d", "resolution=50", "time.end=0.1", *sets)
     st = _summary(out)["structure"]
-    assert st["integrator"] == integrator
+    assert st["formulation"] == ("total_lagrangian_sph" if particles else "finite_element")
     assert st["work_by_fluid"] > 0.1 and abs(st["energy_gained"] / st["work_by_fluid"] - 1.0) < 0.005, st
-    if integrator == "newmark":  # one step a fluid step, a few Newton iterations each
+    if variant == "newmark":  # one step a fluid step, a few Newton iterations each
         assert st["substeps"] == _summary(out)["steps"] and st["newton_iterations"] < 10 * st["substeps"], st
-    else:
-        assert st["substeps"] > 10 * _summary(out)["steps"]  # sub-cycled at its own stable step
+    else:  # sub-cycled at its own stable step
+        assert st["substeps"] > (5 if particles else 10) * _summary(out)["steps"]
     from sph_mpi.reference.liquids import probe_history
 
     dx = probe_history(case, out, "displacement", column="dx")[1]
