@@ -89,8 +89,8 @@ class Structure:
         self.accelerations()
 
     def _start(self, X, mass, clamped, driven, gravity, damping: float, safety: float) -> None:
-        """The points X at rest, their lumped masses and boundary conditions (what a structure of
-        other points, :class:`sph_mpi.particle_structure.ParticleStructure`, shares)."""
+        """The points X at rest, their lumped masses and boundary conditions: what a subclass with
+        points and an internal force of its own (``internal_force_at``) shares with the elements."""
         n = len(X)
         self.mass = np.asarray(mass, float)
         self.X = np.array(X, float)
