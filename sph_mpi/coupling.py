@@ -87,8 +87,7 @@ def _particle_structure(spec: dict, mesh: Mesh, markers: "ParticleMarkers", grav
     sph = spec["sph"]
     return ParticleStructure(X, clamped, markers.dx, kernel, h, spec["rho0"], spec["youngs_modulus"],
                              spec["poisson_ratio"], model=spec["model"], hourglass=sph["hourglass"],
-                             alpha=sph["alpha"], beta=sph["beta"], gravity=gravity, damping=spec["damping"], cfl=cfl,
-                             region=mesh)
+                             alpha=sph["alpha"], beta=sph["beta"], gravity=gravity, damping=spec["damping"], cfl=cfl)
 
 
 class InterfaceMarkers:
@@ -198,18 +197,12 @@ class CoupledStructure:
         gained = self.energy() - self.energy_start if self.energy_start is not None else 0.0
         implicit = {} if s.implicit is None else {"newton_iterations": s.implicit.iterations,
                                                   "factorisations": s.implicit.factorisations}
-        return {"formulation": s.formulation, **self._sizes(), "markers": len(self.markers),
+        return {"formulation": s.formulation, **s.sizes(), "markers": len(self.markers),
                 "integrator": s.integrator, **implicit,
                 "stable_dt": s.stable_dt(), "substeps": self.substeps, "seconds": self.seconds,
                 "share_of_stepping": self.seconds / stepping_seconds if stepping_seconds > 0 else None,
                 "energy_gained": gained, "work_by_fluid": self.work,
                 "force_on_structure": s.f_ext.sum(axis=0).tolist()}
-
-    def _sizes(self) -> dict:
-        s = self.structure
-        if s.formulation == "finite_element":
-            return {"nodes": len(s.x), "elements": len(s.mesh.elements)}
-        return {"particles": len(s.x), "clamped_particles": int((~s.free).sum())}
 
     def place(self, x0: np.ndarray, t: float):
         self.advance_to(t)
@@ -237,7 +230,7 @@ class CoupledStructure:
         force on it (N per metre in 2D: the load the structure was stepped under). A particle
         structure has no mesh: its free particles are the markers, in the snapshot's particles."""
         s = self.structure
-        if s.formulation != "finite_element":
+        if s.mesh is None:
             return {}
         return {"structure": {"position": s.x, "elements": s.mesh.elements, "displacement": s.x - s.X,
                               "velocity": s.v, "fluid_force": s.f_ext}}
@@ -255,11 +248,7 @@ class CoupledStructure:
         s = self.structure
         stepping = (f"its stable step {s.stable_dt():.3g} s, sub-cycled" if s.implicit is None else
                     "Newmark-Newton steps" + (f" of at most {s.max_dt:.3g} s" if s.max_dt else ", one a fluid step"))
-        if s.formulation != "finite_element":
-            return (f"a total-Lagrangian SPH structure ({len(self.markers)} particles, its interface markers, and "
-                    f"{int((~s.free).sum())} clamped; its stable step {s.stable_dt():.3g} s, sub-cycled)")
-        return (f"a finite-element structure ({len(s.mesh.elements)} Q9 elements, {len(s.x)} nodes, "
-                f"{len(self.markers)} interface markers; {stepping})")
+        return f"{s.describe()}, {len(self.markers)} interface markers; {stepping})"
 
 
 class StructureLoad(Stage):

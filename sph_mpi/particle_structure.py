@@ -46,7 +46,6 @@ from .fields import CLAMPED, SOLID
 from .integrator import stable_dt as courant_limits
 from .neighbours import NeighbourList
 from .physics import hyperelastic as tl
-from .structure.mesh import Mesh
 from .structure.solver import Structure
 
 SIDES = ("left", "right", "bottom", "top")
@@ -80,14 +79,11 @@ class ParticleStructure(Structure):
     def __init__(self, X: np.ndarray, clamped_mask: np.ndarray, dx: float, kernel, h: float, rho0: float,
                  youngs_modulus: float, poisson_ratio: float, model: str = "neo_hookean", hourglass: float = 10.0,
                  alpha: float = 1.0, beta: float = 1.0, gravity=(0.0, 0.0), damping: float = 0.0,
-                 safety: float = 0.9, cfl: float = 0.25, region: Mesh | None = None):
-        if model not in tl.MODELS:
-            raise ValueError(f"structure: model {model!r} is not one of {', '.join(tl.MODELS)}")
-        if not (rho0 > 0 and youngs_modulus > 0 and -1.0 < poisson_ratio < 0.5):
-            raise ValueError("structure: rho0 and E must be > 0 and nu in (-1, 0.5)")
+                 safety: float = 0.9, cfl: float = 0.25):
+        self._check_material(model, rho0, youngs_modulus, poisson_ratio)
         if kernel.dim != 2:
             raise ValueError("a particle structure is 2D (plane strain)")
-        self.mesh = region  # the region the particles fill (its sets name the sides)
+        self.mesh = None  # no elements: a snapshot has its particles as the markers
         self.rho0, self.model, self.kernel, self.h = float(rho0), tl.MODELS[model], kernel, float(h)
         self.lam, self.mu = tl.lame(youngs_modulus, poisson_ratio)
         self.alpha, self.beta, self.cfl = float(alpha), float(beta), float(cfl)
@@ -95,16 +91,22 @@ class ParticleStructure(Structure):
         self.stiffness = float(hourglass) * float(youngs_modulus)  # alpha_HG E_Y
         n = len(X)
         self.kind = np.where(clamped_mask, CLAMPED, SOLID).astype(np.int8)
-        self.m = np.full(n, self.rho0 * dx * dx)
         self.half = self._reference_list(np.asarray(X, float), kernel.support(h))
         self._sums, self._sums_hg = np.zeros((n, tl.COLUMNS)), np.zeros((n, 10))
         self.correction, self.F, self.P = np.zeros((n, 3)), np.zeros((n, 4)), np.zeros((n, 4))
         self.stress, self.p, self.rho = np.zeros((n, 3)), np.zeros(n), np.zeros(n)
         self.H, self.hourglass_energy = np.zeros((n, 4)), np.zeros(n)
         self._acc, self._at_rest = np.zeros((n, 2)), np.zeros((n, 2))
-        self._start(X, self.m, np.flatnonzero(clamped_mask), None, gravity, damping, safety)
+        self._start(X, np.full(n, self.rho0 * dx * dx), np.flatnonzero(clamped_mask), None, gravity, damping, safety)
         self.impose(0.0)
         self.accelerations()
+
+    def sizes(self) -> dict:
+        return {"particles": len(self.x), "clamped_particles": int((~self.free).sum())}
+
+    def describe(self) -> str:
+        return (f"a total-Lagrangian SPH structure ({len(self.x)} particles, {int((~self.free).sum())} of them "
+                f"clamped")
 
     def stable_dt(self) -> float:
         """The shorter of the elastic limit and the Courant limit (module docstring), found once."""
@@ -119,7 +121,7 @@ class ParticleStructure(Structure):
     def internal_force_at(self, x, out, v=None) -> float:
         """f_int(x) into ``out`` (module docstring), the artificial viscosity that of ``v`` (None:
         at rest); returns V psi(F) summed with the hourglass springs' energy."""
-        k, n, X, m = self.kernel, len(self.X), self.X, self.m
+        k, n, X, m = self.kernel, len(self.X), self.X, self.mass
         tl.deformation_sums(X, x, m, self.kind, self.half, k.code, 2, k.sigma, self.h, k.kappa, self.rho0, self._sums)
         tl.hyperelastic_stress(self._sums, self.kind, n, 2, self.model, self.lam, self.mu, self.rho0, self.correction,
                                self.F, self.P, self.stress, self.p, self.rho)

@@ -67,16 +67,13 @@ class Structure:
                  model: str = "st_venant_kirchhoff", clamped=(), gravity=(0.0, 0.0), damping: float = 0.0,
                  safety: float = 0.9, integrator: str = "central_difference", max_dt: float | None = None,
                  spectral_radius: float | None = None, driven=None):
-        if model not in MODELS:
-            raise ValueError(f"structure: model {model!r} is not one of {', '.join(MODELS)}")
+        self._check_material(model, rho0, youngs_modulus, poisson_ratio)
         if integrator not in INTEGRATORS:
             raise ValueError(f"structure: integrator {integrator!r} is not one of {', '.join(INTEGRATORS)}")
         if max_dt is not None and not max_dt > 0:
             raise ValueError(f"structure: max_dt must be > 0, not {max_dt}")
         if spectral_radius is not None and integrator != "newmark":
             raise ValueError("structure: spectral_radius is the implicit integrator's (integrator: newmark)")
-        if not (rho0 > 0 and youngs_modulus > 0 and -1.0 < poisson_ratio < 0.5):
-            raise ValueError("structure: rho0 and E must be > 0 and nu in (-1, 0.5)")
         self.mesh, self.rho0, self.model = mesh, float(rho0), MODELS[model]
         self.lam, self.mu = lame(youngs_modulus, poisson_ratio)
         self.grad, self.weight = reference_gradients(mesh.nodes, mesh.elements)
@@ -87,6 +84,20 @@ class Structure:
         self.implicit = NewmarkNewton(self, spectral_radius) if integrator == "newmark" else None
         self.impose(0.0)
         self.accelerations()
+
+    @staticmethod
+    def _check_material(model: str, rho0: float, youngs_modulus: float, poisson_ratio: float) -> None:
+        if model not in MODELS:
+            raise ValueError(f"structure: model {model!r} is not one of {', '.join(MODELS)}")
+        if not (rho0 > 0 and youngs_modulus > 0 and -1.0 < poisson_ratio < 0.5):
+            raise ValueError("structure: rho0 and E must be > 0 and nu in (-1, 0.5)")
+
+    def sizes(self) -> dict:
+        """What it is made of, for a run's summary."""
+        return {"nodes": len(self.x), "elements": len(self.mesh.elements)}
+
+    def describe(self) -> str:
+        return f"a finite-element structure ({len(self.mesh.elements)} Q9 elements, {len(self.x)} nodes"
 
     def _start(self, X, mass, clamped, driven, gravity, damping: float, safety: float) -> None:
         """The points X at rest, their lumped masses and boundary conditions: what a subclass with

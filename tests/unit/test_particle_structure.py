@@ -25,14 +25,14 @@ def gate(clamp=("top",), **kw):
     mesh = rectangle([0.1, 0.0], [0.105, 0.079], 16, 2)
     markers = ParticleMarkers(mesh, DX)
     X, clamped = structure_particles(markers.lo, markers.counts, DX, 3, clamp)
-    return markers, ParticleStructure(X, clamped, DX, KERNEL, H, **{**RUBBER, **kw}, region=mesh)
+    return markers, ParticleStructure(X, clamped, DX, KERNEL, H, **{**RUBBER, **kw})
 
 
 def test_the_particles_are_the_markers_then_the_clamped_layers():
     markers, s = gate()
     assert len(markers) == 395 and len(s.x) == 395 + 5 * 3
     assert np.array_equal(s.X[:395], markers.x0) and s.free[:395].all() and not s.free[395:].any()
-    assert np.all(s.X[395:, 1] > 0.079) and np.allclose(s.m, 1100.0 * DX * DX)
+    assert np.all(s.X[395:, 1] > 0.079) and np.allclose(s.mass, 1100.0 * DX * DX)
     # two clamped sides that meet: their corner too
     X, clamped = structure_particles(markers.lo, markers.counts, DX, 3, ("top", "left"))
     assert clamped.sum() == 5 * 3 + 79 * 3 + 3 * 3
