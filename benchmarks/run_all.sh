@@ -26,6 +26,9 @@ record "$R/kept_lists_3d.md" $py benchmarks/against.py 5839121 --throughput --th
 record "$R/memory.md" $py benchmarks/memory.py --resolutions 100,250
 record "$R/memory_no_backup.md" $py benchmarks/memory.py --resolutions 100,250 --set watchdog.backup_every=null
 record "$R/memory_3d.md" $py benchmarks/memory.py --case dam_break_3d --resolutions 16,28
+record "$R/memory_float32.md" $py benchmarks/memory.py --resolutions 100,250 --set precision=float32
+# float32 beside float64: the validation cases' errors, then speed and memory in one run
+record "$R/precision.md" $py benchmarks/precision.py --rounds 2
 record "$R/scaling_2cores.md" $py benchmarks/scaling.py --ranks 1,2 --rounds 3 --steps 100 --ceiling
 # one rank with two numba threads beside two ranks, against the ceiling of two independent copies
 record "$R/threads_2cores.md" $py benchmarks/scaling.py --layouts 1x1,1x2,2x1 --rounds 5 --steps 100 --ceiling

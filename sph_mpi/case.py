@@ -177,6 +177,10 @@ def _cross_checks(c: dict) -> None:
                 _fail(f"particles[{i}].type", f"{b['type']} builds a solid: set physics.scheme: solid")
         if "gas" in ph:
             _fail("physics.gas", "applies to physics.scheme: gas")
+    if c["precision"] == "float32" and (ph["scheme"] != "wcsph"
+                                        or any(b["type"] == "structure" for b in c["particles"])):
+        _fail("precision", "float32 is measured for liquids only (physics.scheme: wcsph, no structure: "
+              "benchmarks/precision.py); use float64")
     for k in ("self_gravity", "sinks"):
         if k in ph and ph["scheme"] != "gas":
             _fail(f"physics.{k}", "applies to physics.scheme: gas")

@@ -20,7 +20,8 @@ def budget(comm, st, gravity, strain_energy=None) -> dict:
     for lo in range(0, st.n_owned, BUDGET_CHUNK):  # in chunks: no temporaries the size of the state
         rows = slice(lo, min(lo + BUDGET_CHUNK, st.n_owned))
         fl = np.isin(st["kind"][rows], (FLUID, SOLID, SINK))
-        m, v, x = st["m"][rows][fl], st["v"][rows][fl], st["x"][rows][fl]
+        # summed in float64 under a float32 state too (a float32 sum keeps 7 digits of the total)
+        m, v, x = (np.asarray(st[k][rows][fl], np.float64) for k in ("m", "v", "x"))
         local += np.concatenate([[0.5 * (m * (v * v).sum(axis=1)).sum(), -(m * (x @ g)).sum(),
                                   (m * st["u"][rows][fl]).sum() if "u" in st.names else 0.0,
                                   (m * np.linalg.norm(v, axis=1)).sum()], (m[:, None] * v).sum(axis=0)])

@@ -12,9 +12,8 @@ decomposition (:mod:`sph_mpi.decomposition`) and the run's files (:mod:`sph_mpi.
     report           the progress line and the summary
     signals          SIGTERM / SIGUSR1 / SIGINT caught for the run (a batch system's time limit)
 
-A run ends at the case's end time, after ``--steps``, or on a signal; every way writes a checkpoint
-(every conserved field, t, step, the next dt): :meth:`Simulation.restore` continues it on any number
-of ranks, bit for bit.
+A run ends at the case's end time, after ``--steps``, or on a signal; every way writes a checkpoint (every
+conserved field, t, step, the next dt): :meth:`Simulation.restore` continues it on any number of ranks, bit for bit.
 """
 
 from __future__ import annotations
@@ -54,7 +53,8 @@ class Simulation:
         self.domain.check_radius(self.scheme.radius)
         self.dec = Decomposition(self.comm, self.domain)
         kept = list(self.scheme.reach.kept_fields)  # the positions of the last search, under a kept list
-        self.state = ParticleState(case["dim"], self.scheme.fields + kept, self.scheme.conserved + kept)
+        fields, conserved = self.scheme.fields + kept, self.scheme.conserved + kept
+        self.state = ParticleState(case["dim"], fields, conserved, case["precision"])
         self.timers: dict[str, float] = defaultdict(float)
         self.balance = Balance(self.comm.size, case["parallel"]["wall_weight"], case["parallel"]["rebalance_threshold"])
         self.stepper = Stepper(self.comm, self.scheme, self.domain, self.dec, self.state, self.balance, self.timers)

@@ -151,19 +151,38 @@ def field(name: str) -> Field:
         raise KeyError(f"no field {name!r} is registered (known: {', '.join(FIELDS)})") from None
 
 
-def row_bytes(dim: int, names) -> int:
+PRECISIONS = ("float64", "float32")
+# Under float32 every real field is single precision but the positions (and their copies at
+# t = 0 and at the last search), as DualSPHysics keeps positions in double: a drift adds v dt,
+# some 1e-4 of a spacing, to a coordinate that float32 holds to 6e-8 of the domain (a spacing
+# of a 25-across dam break is 1e-2 of it), and the neighbour search and halo plan compare
+# positions against cell edges that must be the same on every rank.
+DOUBLE_ALWAYS = frozenset({"x", "x0", "x_searched"})
+
+
+def dtype_of(name: str, precision: str = "float64") -> np.dtype:
+    """The dtype of field ``name`` in a state of the given precision (the case's ``precision``)."""
+    dt = np.dtype(field(name).dtype)
+    if precision == "float32" and dt == np.float64 and name not in DOUBLE_ALWAYS:
+        return np.dtype(np.float32)
+    return dt
+
+
+def row_bytes(dim: int, names, precision: str = "float64") -> int:
     """Bytes one particle takes in the fields ``names`` (each counted once)."""
-    return sum(np.dtype(FIELDS[n].dtype).itemsize * max(FIELDS[n].components(dim), 1) for n in dict.fromkeys(names))
+    return sum(dtype_of(n, precision).itemsize * max(FIELDS[n].components(dim), 1) for n in dict.fromkeys(names))
 
 
 class ParticleState:
-    """Arrays of the fields a run uses, grown in place (capacity doubles) as rows are added."""
+    """Arrays of the fields a run uses, grown in place (capacity doubles) as rows are added;
+    ``precision`` float32 stores every real field but the positions in single precision."""
 
-    def __init__(self, dim: int, names, conserved):
-        self.dim = dim
+    def __init__(self, dim: int, names, conserved, precision: str = "float64"):
+        if precision not in PRECISIONS:
+            raise ValueError(f"precision must be one of {', '.join(PRECISIONS)}, not {precision!r}")
+        self.dim, self.precision = dim, precision
         self.names = list(dict.fromkeys(names))
-        for n in self.names:
-            field(n)
+        self.dtypes = {n: dtype_of(n, precision) for n in self.names}  # field() first: an unknown name is named
         self.conserved = [n for n in self.names if n in set(conserved)]
         self.n_owned = 0
         self.n_ghost = 0
@@ -179,7 +198,7 @@ class ParticleState:
         self._views = {}
         new = {}
         for n in self.names:
-            a = np.zeros(self._shape(n, cap), dtype=FIELDS[n].dtype)
+            a = np.zeros(self._shape(n, cap), dtype=self.dtypes[n])
             if n in self._arrays:
                 keep = self.n_owned + self.n_ghost
                 a[:keep] = self._arrays[n][:keep]
@@ -194,7 +213,7 @@ class ParticleState:
 
     def row_bytes(self) -> int:
         """Bytes one row takes in every field of the state."""
-        return row_bytes(self.dim, self.names)
+        return row_bytes(self.dim, self.names, self.precision)
 
     @property
     def n_total(self) -> int:

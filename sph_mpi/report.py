@@ -69,6 +69,7 @@ def summary(sim, steps: int, stepping_seconds: float, status: str) -> dict:
         "particle_steps_per_second": rate(n),
         "fluid_particle_steps_per_second": rate(counts["fluid"]),
         "resolution": sim.case["resolution"],
+        "precision": sim.state.precision,  # of the state's real fields (the positions are float64 always)
         "dx": sim.scheme.dx,
         "h": sim.scheme.h,
         "load_imbalance": bal.imbalance,

@@ -47,15 +47,15 @@ def describe(case: dict, scheme) -> list[str]:
     for b in scheme.builders:  # counted, not built: --check answers at any resolution
         counts[COUNTED[b.kind]] += b.kept()
     n = sum(counts.values())
-    row = row_bytes(case["dim"], scheme.fields)
+    row = row_bytes(case["dim"], scheme.fields, case["precision"])
     lines = [f"case {case['name']}: {case['dim']}D, resolution {case['resolution']} "
              f"(dx = {scheme.dx:.4g} m), h = {scheme.h:.4g} m, kernel {scheme.kernel.name}, "
              f"support {scheme.radius:.4g} m",
              f"particles: {counts['fluid']} fluid, {counts['wall']} wall"
              + (f", {counts['solid']} solid" if counts["solid"] else "")
              + (f", {counts['sink']} sink" if counts["sink"] else ""),
-             f"memory: {row} bytes per particle in the state; a run holds 2.9-3.4x that (benchmarks/memory.py), "
-             f"never under {MEMORY_ROWS_AT_LEAST:g}x: {MEMORY_ROWS_AT_LEAST * row * n / 1024.0**3:.3g} GiB "
+             f"memory: {row} bytes per particle in the state ({case['precision']}); a run holds 2.9-3.4x that "
+             f"(benchmarks/memory.py), never under {MEMORY_ROWS_AT_LEAST:g}x: {MEMORY_ROWS_AT_LEAST * row * n / 1024.0**3:.3g} GiB "
              "over all ranks",
              "stages, in order:"]
     lines += [f"  {i + 1:2d}. {s}" for i, s in enumerate(scheme.describe())]

@@ -57,6 +57,7 @@ def test_xdmf_describes_every_snapshot_and_dataset(tmp_path, case, dim):
 
 RESTARTED = {
     "dam_break": ["dam_break_2d", *SMALL],
+    "dam_break_float32": ["dam_break_2d", *SMALL, "--set", "precision=float32"],  # float32 fields, float64 x
     # two materials: the material codes travel in the checkpoint
     "two_layers": ["two_layer_tank_2d", "--set", "output.every=null", "--set", "output.every_steps=20"],
     # a moving piston: its x0, body code and acceleration travel in the checkpoint

@@ -13,6 +13,8 @@ pytestmark = pytest.mark.mpi
 CASES = {
     # a walled free surface: continuity + delta-SPH, Tait EOS, Adami walls, gravity
     "dam_break": ["dam_break_2d", "--set", "resolution=16"],
+    # ... in float32 (the positions float64): single-precision fields through halo and migration
+    "dam_break_float32": ["dam_break_2d", "--set", "resolution=16", "--set", "precision=float32"],
     # periodic in both directions: transport velocity, BQL, quintic spline, self-images on one rank
     "periodic": ["taylor_green_2d", "--set", "resolution=24"],
     # a moving plate: walls with a velocity, periodic in x

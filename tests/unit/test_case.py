@@ -54,6 +54,7 @@ def test_every_bundled_case_validates_and_round_trips(name):
     (lambda d: d.update(materials=[1, 2]), "materials: must be a mapping of names to entries"),
     (lambda d: (d.update(materials={"oil": {"rho0": 800.0}}), d["physics"].pop("delta_sph"),
                 d["physics"].update(density="summation")), "physics.density: summation (rho = sum_j m_j W) mixes"),
+    (lambda d: d.update(precision="float16"), "precision: 'float16' is not one of float64, float32"),
 ])
 def test_bad_values_name_their_key_path(edit, message):
     d = base()
@@ -232,3 +233,11 @@ def test_an_absurd_resolution_is_refused_before_anything_large_is_allocated(tmp_
     assert said[0].startswith("sph-mpi: case error: resolution 1000000000 gives ")
     assert " particles: at least " in said[0]
     assert "Traceback" not in r.stderr and not out.exists()
+
+
+@pytest.mark.parametrize("name", ["sedov_2d", "oscillating_plate_2d", "elastic_gate_2d"])
+def test_float32_is_refused_beyond_the_liquids_it_was_measured_on(name):
+    """A gas, a solid, a coupled structure: float32 was not validated there, so it is one line, not a run."""
+    with pytest.raises(CaseError, match="precision: float32 is measured for liquids only"):
+        load_case(name, ["precision=float32"])
+    assert load_case("dam_break_2d", ["precision=float32"])["precision"] == "float32"

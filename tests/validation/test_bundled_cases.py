@@ -154,6 +154,29 @@ def test_taylor_green_decay_at_resolution_50(tmp_path):
     assert err["error_l1"] <= 0.013, err
 
 
+@pytest.mark.parametrize("name,errors", [
+    ("hydrostatic_tank_2d", ["error_pressure_l2", "error_velocity_max"]),
+    ("taylor_green_2d", ["error_decay", "error_l1"]),
+    ("dam_break_2d", ["error_front_shifted_max", "error_front_speed"]),
+])
+def test_float32_errors_stay_within_twice_the_float64_ones(tmp_path, name, errors):
+    """The issue's target for ``precision: float32``: each error against the reference within twice
+    float64's on the same case (measured: the ratios are 0.89-1.00, benchmarks/precision.py), and the
+    run is single precision where it says so: the density float32, the positions float64."""
+    err = {}
+    for precision in ("float64", "float32"):
+        (tmp_path / precision).mkdir()
+        case, out = run_case(tmp_path / precision, name, f"precision={precision}")
+        err[precision] = evaluate(case, out)
+        assert json.loads((out / "summary.json").read_text())["precision"] == precision
+        s = read_snapshot(snapshots(out)[-1], fields=["position", "density"])
+        assert s.fields["position"].dtype == np.float64
+        assert s.fields["density"].dtype == np.dtype(precision)
+    for e in errors:
+        assert abs(err["float32"][e]) <= 2.0 * abs(err["float64"][e]), (e, err)
+    assert err["float32"]["error_primary"] != err["float64"]["error_primary"]  # not the same bits: it ran single
+
+
 def test_poiseuille_steady_profile(tmp_path):
     """L2 of u(y) against the series solution <= 1 % of u_max."""
     case, out = run_case(tmp_path, "poiseuille_2d")
