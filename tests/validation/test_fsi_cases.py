@@ -80,16 +80,27 @@ def test_the_elastic_gate_against_the_experiment(tmp_path):
     assert err["error_rms_x"] < 0.15 and err["error_rms_y"] < 0.15, err
 
 
-def test_a_dam_break_bends_the_elastic_obstacle_as_the_published_computations_do(tmp_path):
-    """Walhorn et al.'s (2005) obstacle (``elastic_obstacle_2d``, dx 2 mm, neo-Hookean, Newmark
-    steps) to t = 0.3 s, its first swing: the top corner's largest displacement within the two
-    published computations' range (Meduri et al. 2018: 0.0491 m; Ryzhakov et al. 2010: 0.0410 m,
-    both near 0.235 s) widened by 10 % of their mean on either side (measured 0.0448 m at 0.236 s),
-    at a time within 0.02 s of theirs, and the structure's energy equal to the load's work."""
-    case, out = run_case(tmp_path, "elastic_obstacle_2d", "time.end=0.3", "output.every=0.1")
+SPH_OBSTACLE = ("particles.2.formulation=total_lagrangian_sph", "particles.2.integrator=central_difference")
+
+
+@pytest.mark.parametrize("formulation", ["finite_element", "total_lagrangian_sph"])
+def test_a_dam_break_bends_the_elastic_obstacle_as_the_published_computations_do(tmp_path, formulation):
+    """Walhorn et al.'s (2005) obstacle (``elastic_obstacle_2d``, dx 2 mm, neo-Hookean) to t = 0.3 s,
+    its first swing: the top corner's largest displacement within the two published computations'
+    range (Meduri et al. 2018: 0.0491 m; Ryzhakov et al. 2010: 0.0410 m, both near 0.235 s) widened
+    by 10 % of their mean on either side, at a time within 0.02 s of theirs. The elements (Newmark
+    steps; measured 0.0448 m at 0.236 s): the structure's energy equal to the load's work. As SPH
+    particles (6 through the obstacle; measured 0.0499 m at 0.228 s, its particles' soft bending):
+    the energy at most the work, the artificial viscosity's loss the difference."""
+    sets = SPH_OBSTACLE if formulation == "total_lagrangian_sph" else ()
+    case, out = run_case(tmp_path, "elastic_obstacle_2d", "time.end=0.3", "output.every=0.1", *sets)
     err = evaluate(case, out)
     low, high, mean = 0.0410, 0.0491, 0.5 * (0.0410 + 0.0491)
     assert low - 0.1 * mean < err["peak_x"] < high + 0.1 * mean, err
     assert abs(err["peak_x_time"] - 0.235) < 0.02, err
     st = _summary(out)["structure"]
-    assert st["integrator"] == "newmark" and abs(st["energy_gained"] / st["work_by_fluid"] - 1.0) < 0.005, st
+    assert st["formulation"] == formulation, st
+    if formulation == "finite_element":
+        assert st["integrator"] == "newmark" and abs(st["energy_gained"] / st["work_by_fluid"] - 1.0) < 0.005, st
+    else:
+        assert 0.0 < st["energy_gained"] <= st["work_by_fluid"] * (1.0 + 1e-3), st
