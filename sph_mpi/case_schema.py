@@ -420,8 +420,8 @@ CASE = Section({
     "dim": Spec("int", doc="1, 2 or 3", choices=[1, 2, 3]),
     "length": Spec("float", doc="characteristic length (m)", check=positive),
     "resolution": Spec("int", doc="particles across the characteristic length", check=at_least(2)),
-    "precision": Spec("str", "float64", "float32: every field but the positions in single precision (half the "
-                      "bytes of a row; for liquids, physics.scheme: wcsph, without a structure)",
+    "precision": Spec("str", "float64", "float32: every real field but the positions in single precision (a third "
+                      "fewer bytes a row, not faster; for liquids, physics.scheme: wcsph, without a structure)",
                       choices=["float64", "float32"]),
     "domain": Section({
         "lo": Spec("vector", length="dim"),

@@ -153,10 +153,9 @@ def field(name: str) -> Field:
 
 PRECISIONS = ("float64", "float32")
 # Under float32 every real field is single precision but the positions (and their copies at
-# t = 0 and at the last search), as DualSPHysics keeps positions in double: a drift adds v dt,
-# some 1e-4 of a spacing, to a coordinate that float32 holds to 6e-8 of the domain (a spacing
-# of a 25-across dam break is 1e-2 of it), and the neighbour search and halo plan compare
-# positions against cell edges that must be the same on every rank.
+# t = 0 and at the last search), as DualSPHysics keeps positions in double: float32 resolves
+# 6e-8 of a coordinate, and a slow particle's drift v dt (4e-6 of a coordinate a step at the
+# hydrostatic tank's largest speed, less elsewhere) would keep only a digit or two of itself.
 DOUBLE_ALWAYS = frozenset({"x", "x0", "x_searched"})
 
 
@@ -174,7 +173,7 @@ def row_bytes(dim: int, names, precision: str = "float64") -> int:
 
 
 class ParticleState:
-    """Arrays of the fields a run uses, grown in place (capacity doubles) as rows are added;
+    """Arrays of the fields a run uses, grown in place as rows are added;
     ``precision`` float32 stores every real field but the positions in single precision."""
 
     def __init__(self, dim: int, names, conserved, precision: str = "float64"):
