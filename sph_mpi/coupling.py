@@ -248,7 +248,7 @@ class CoupledStructure:
         s = self.structure
         stepping = (f"its stable step {s.stable_dt():.3g} s, sub-cycled" if s.implicit is None else
                     "Newmark-Newton steps" + (f" of at most {s.max_dt:.3g} s" if s.max_dt else ", one a fluid step"))
-        return f"{s.describe()}, {len(self.markers)} interface markers; {stepping})"
+        return f"{s.describe()}, {len(self.markers)} interface markers; {stepping}"
 
 
 class StructureLoad(Stage):

@@ -105,8 +105,9 @@ class ParticleStructure(Structure):
         return {"particles": len(self.x), "clamped_particles": int((~self.free).sum())}
 
     def describe(self) -> str:
-        return (f"a total-Lagrangian SPH structure ({len(self.x)} particles, {int((~self.free).sum())} of them "
-                f"clamped")
+        n = self.sizes()
+        return (f"a total-Lagrangian SPH structure of {n['particles']} particles, {n['clamped_particles']} of them "
+                "clamped")
 
     def stable_dt(self) -> float:
         """The shorter of the elastic limit and the Courant limit (module docstring), found once."""

@@ -55,8 +55,8 @@ def describe(case: dict, scheme) -> list[str]:
              + (f", {counts['solid']} solid" if counts["solid"] else "")
              + (f", {counts['sink']} sink" if counts["sink"] else ""),
              f"memory: {row} bytes per particle in the state ({case['precision']}); a run holds 2.9-3.4x that "
-             f"(benchmarks/memory.py), never under {MEMORY_ROWS_AT_LEAST:g}x: {MEMORY_ROWS_AT_LEAST * row * n / 1024.0**3:.3g} GiB "
-             "over all ranks",
+             f"(benchmarks/memory.py), never under {MEMORY_ROWS_AT_LEAST:g}x: "
+             f"{MEMORY_ROWS_AT_LEAST * row * n / 1024.0**3:.3g} GiB over all ranks",
              "stages, in order:"]
     lines += [f"  {i + 1:2d}. {s}" for i, s in enumerate(scheme.describe())]
     lines.append("fields (conserved = migrated and checkpointed):")

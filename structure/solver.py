@@ -97,7 +97,8 @@ class Structure:
         return {"nodes": len(self.x), "elements": len(self.mesh.elements)}
 
     def describe(self) -> str:
-        return f"a finite-element structure ({len(self.mesh.elements)} Q9 elements, {len(self.x)} nodes"
+        """What it is, in words, for ``--check``."""
+        return f"a finite-element structure of {len(self.mesh.elements)} Q9 elements and {len(self.x)} nodes"
 
     def _start(self, X, mass, clamped, driven, gravity, damping: float, safety: float) -> None:
         """The points X at rest, their lumped masses and boundary conditions: what a subclass with

@@ -28,18 +28,31 @@ def run_case(tmp_path, name, *sets, ranks=2, timeout=600):
     return case, out
 
 
+@pytest.fixture(scope="module")
+def shared_run(tmp_path_factory):
+    """run_case for the runs several tests score (a case in float64 here and beside float32):
+    each (case, overrides) runs once in this module."""
+    done = {}
+
+    def run(name, *sets):
+        if (name, sets) not in done:
+            done[name, sets] = run_case(tmp_path_factory.mktemp(name), name, *sets)
+        return done[name, sets]
+    return run
+
+
 def fluid_positions(out):
     for f in snapshots(out):
         s = read_snapshot(f, fields=["position", "kind"])
         yield s, s.fields["position"][s.fields["kind"] == 0]
 
 
-def test_hydrostatic_tank_settles_to_the_exact_pressure(tmp_path):
+def test_hydrostatic_tank_settles_to_the_exact_pressure(shared_run):
     """p = rho0 g (H - y) at t sqrt(g/H) = 20, each particle's pressure averaged over the last
     0.64 s (the tank keeps ringing acoustically, +-2.2 % of rho0 g H at the bottom: one snapshot
     alone sees a phase of it): L2 <= 0.8 % of rho0 g H (measured 0.41 %; 1.14 % with Wendland C2
     at 1.3 dx), |v|max <= 0.007 sqrt(gH) (measured 0.0034)."""
-    case, out = run_case(tmp_path, "hydrostatic_tank_2d")
+    case, out = shared_run("hydrostatic_tank_2d")
     err = evaluate(case, out)
     assert err["time_nondim"] >= 20 - 1e-9 and err["snapshots_averaged"] >= 60, err
     assert err["error_pressure_l2"] <= 0.008, err
@@ -79,11 +92,11 @@ def test_two_layer_tank_at_resolution_40(tmp_path):
     assert err["error_pressure_l2"] <= 0.005, err
 
 
-def test_dam_break_front_in_martin_and_moyces_convention(tmp_path):
+def test_dam_break_front_in_martin_and_moyces_convention(shared_run):
     """Martin & Moyce (1952), Table 2, their clock (T = 1.19 where Z = 1.44), T in 1.43..3.0, at
     the default resolution: shifted front error <= 5 % at every point (measured 1.7 %), front
     speed within 5 % of the table's (measured -1.5 %); every particle inside the tank."""
-    case, out = run_case(tmp_path, "dam_break_2d")
+    case, out = shared_run("dam_break_2d")
     err = evaluate(case, out)
     assert len(err["front_T"]) == 10, err  # Table 2's points with T in 1.43..3.0
     assert err["error_front_shifted_max"] <= 0.05, err
@@ -143,10 +156,10 @@ def test_sloshing_tank_follows_linear_sloshing_theory(tmp_path):
         assert 0.0 <= err[f"error_{gauge}_peak"] <= 0.15, err
 
 
-def test_taylor_green_decay_at_resolution_50(tmp_path):
+def test_taylor_green_decay_at_resolution_50(shared_run):
     """At t = 2, resolution 50: decay error of max|u| <= 1 % (measured 0.53 %), L1 velocity error
     <= 1.3 % (measured 0.67 %)."""
-    case, out = run_case(tmp_path, "taylor_green_2d")
+    case, out = shared_run("taylor_green_2d")
     assert case["resolution"] == 50
     err = evaluate(case, out)
     assert abs(err["time"] - 2.0) < 1e-12
@@ -159,14 +172,13 @@ def test_taylor_green_decay_at_resolution_50(tmp_path):
     ("taylor_green_2d", ["error_decay", "error_l1"]),
     ("dam_break_2d", ["error_front_shifted_max", "error_front_speed"]),
 ])
-def test_float32_errors_stay_within_twice_the_float64_ones(tmp_path, name, errors):
+def test_float32_errors_stay_within_twice_the_float64_ones(shared_run, name, errors):
     """The issue's target for ``precision: float32``: each error against the reference within twice
     float64's on the same case (measured: the ratios are 0.89-1.00, benchmarks/precision.py), and the
     run is single precision where it says so: the density float32, the positions float64."""
     err = {}
-    for precision in ("float64", "float32"):
-        (tmp_path / precision).mkdir()
-        case, out = run_case(tmp_path / precision, name, f"precision={precision}")
+    for precision, sets in (("float64", ()), ("float32", ("precision=float32",))):
+        case, out = shared_run(name, *sets)  # float64: the bundled case as its own test above runs it
         err[precision] = evaluate(case, out)
         assert json.loads((out / "summary.json").read_text())["precision"] == precision
         s = read_snapshot(snapshots(out)[-1], fields=["position", "density"])
