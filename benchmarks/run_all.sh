@@ -23,6 +23,10 @@ record "$R/kept_lists_2d.md" $py benchmarks/against.py 5839121 --throughput --th
     --resolutions 142 --steps 60 --repeats 2 --after 0.2
 record "$R/kept_lists_3d.md" $py benchmarks/against.py 5839121 --throughput --this-script --rounds 1 -- \
     --case dam_break_3d --resolutions 47 --steps 20 --repeats 2
+# the pair walk's candidate forms (fast-math flags, a vectorised gather), then the fused multiply-adds in the step
+record "$R/pair_walk.md" $py benchmarks/pair_walk.py --rounds 20
+record "$R/contract_2d.md" $py benchmarks/against.py 62817c2 --throughput --this-script --rounds 3 -- \
+    --resolutions 142 --steps 60 --repeats 2
 record "$R/memory.md" $py benchmarks/memory.py --resolutions 100,250
 record "$R/memory_no_backup.md" $py benchmarks/memory.py --resolutions 100,250 --set watchdog.backup_every=null
 record "$R/memory_3d.md" $py benchmarks/memory.py --case dam_break_3d --resolutions 16,28

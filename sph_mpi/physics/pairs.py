@@ -31,7 +31,21 @@ from ..kernels import shape
 from ..neighbours import later_split
 
 __all__ = ["later_split", "separation", "shape_of_pair", "pair_walk", "scalar", "columns", "vector",
-           "Slot", "PAIR_WALKS"]
+           "Slot", "PAIR_WALKS", "contracted"]
+
+
+def contracted() -> set[str]:
+    """LLVM's fast-math flags for the kernels around the walks where they pay: ``contract`` only,
+    which fuses a multiply into the add that takes its product (a b + c rounded once, an FMA).
+
+    It reorders nothing: every row still gets its terms in canonical order of the partner, and the
+    copies of one pair function in the two phases hold the same multiply-add chains, so a pair's
+    terms round alike on every path (the rank and thread tests check it). ``reassoc``, which would
+    let the compiler regroup a row's sum, is never set. Measured (``benchmarks/pair_walk.py``,
+    dam break at 45k particles, three runs): momentum 1.02-1.15x, continuity 1.00-1.12x;
+    ``arcp``, ``nsz``, ``nnan`` and ``ninf`` beside it add nothing measurable. A new set each
+    call: numba takes a set only."""
+    return {"contract"}
 
 
 @njit(inline="always")

@@ -16,7 +16,7 @@ from numba import njit, prange
 from ..fields import FLUID
 from ..kernels import shape, slope_over_q
 from ..specialise import by_dimension
-from .pairs import pair_walk, scalar, separation, shape_of_pair, vector
+from .pairs import contracted, pair_walk, scalar, separation, shape_of_pair, vector
 
 EOS_LINEAR, EOS_TAIT = 0, 1
 
@@ -314,7 +314,7 @@ _momentum_walk = pair_walk("momentum", vector("a"), pair=_momentum_pair)
 
 
 def _momentum_variant(dim, multiphase, generalised, interface):
-    @njit(cache=True, parallel=True)
+    @njit(cache=True, parallel=True, fastmath=contracted())
     def momentum_d(x, v, vw, m, rho, p, prho2, irho, mu, kind, body, half, code, sigma, h, n, alpha, beta, c0, nu,
                    wall_viscous, multiphase_arg, gravity, a):
         # multiphase, generalised, interface: this variant's constants (the arguments chose the variant)
@@ -334,7 +334,7 @@ def _momentum_variant(dim, multiphase, generalised, interface):
 
 
 def _continuity_variant(dim, several, with_number_density):
-    @njit(cache=True, parallel=True)
+    @njit(cache=True, parallel=True, fastmath=contracted())
     def continuity_d(x, v, m, rho, kind, mat, half, code, sigma, h, n, delta, c0_t, rho0_t, gravity, drho,
                      with_number_density_arg, rhon, vol):
         # several, with_number_density: this variant's constants (the arguments chose the variant)
