@@ -18,7 +18,9 @@ same state and the same machine load. Not a test: nothing here asserts on time.
   ``reassoc`` (the lanes' order is fixed by the row's list, so it would stay rank-invariant).
   Timed over the pruned list, which a kept list rebuilds every step (its gather view with it:
   the transposition is reported), and over the candidates within the skin, whose gather view
-  would be transposed once a search.
+  would be transposed once a search;
+- ``gather, its own pair function``: the same gather calling the kernel's pair function, whose
+  per-pair branches (the r = 0 return, the support test) keep LLVM from vectorising it.
 """
 
 from __future__ import annotations
@@ -81,6 +83,20 @@ def gather_continuity_c2_2d(x, v, m, rho, kind, vol, start, nbr, n, fac_h, inv_h
         drho[i] = s if kind[i] == FLUID else 0.0
 
 
+@njit(parallel=True, fastmath={"reassoc", "nsz", "nnan", "ninf", "contract"})
+def gather_continuity_own_pair(x, v, m, vol, rho, kind, mat, code, fac_h, inv_h, eta2, dch, hydro, dch_t, hydro_t,
+                               gravity, start, nbr, n, drho):
+    """The same gather with the kernel's own pair function (``wcsph._rate_terms``, 2D, one
+    material): what its per-pair branches leave of the vectorisation."""
+    for i in prange(n):
+        s = 0.0
+        for k in range(start[i], start[i + 1]):
+            ci, _ = wcsph._rate_terms(i, nbr[k], x, v, m, vol, rho, kind, mat, code, 2, fac_h, inv_h, eta2, dch, hydro,
+                                      dch_t, hydro_t, False, gravity)
+            s += ci
+        drho[i] = s
+
+
 def gather_view(order, start, nbr, n_owned) -> GatherList:
     fstart = np.empty(n_owned + 1, np.int64)
     fnbr = np.empty(n_owned + 2 * nbr.shape[0], nbr.dtype)
@@ -137,6 +153,11 @@ def main(argv=None):
                         ("gather, branch-free, candidates", candidates)):
         forms["continuity", label] = (lambda v=view: gather_continuity_c2_2d(
             c["x"], c["v"], c["m"], c["rho"], c["kind"], c["vol"], v.start, v.nbr, *consts, drho))
+
+    dch_t, hydro_t = c["delta"] * h * c["c0_t"], c["rho0_t"] / c["c0_t"] ** 2
+    forms["continuity", "gather, its own pair function, pruned list"] = (lambda: gather_continuity_own_pair(
+        c["x"], c["v"], c["m"], c["vol"], c["rho"], c["kind"], c["mat"], c["code"], consts[1], consts[2], consts[3],
+        consts[4], consts[5], dch_t, hydro_t, c["gravity"], pruned.start, pruned.nbr, n, drho))
 
     reference = {}
     for (name, label), f in forms.items():  # compile, and check each form's answer

@@ -42,7 +42,7 @@ def contracted() -> set[str]:
     copies of one pair function in the two phases hold the same multiply-add chains, so a pair's
     terms round alike on every path (the rank and thread tests check it). ``reassoc``, which would
     let the compiler regroup a row's sum, is never set. Measured (``benchmarks/pair_walk.py``,
-    dam break at 45k particles, three runs): momentum 1.02-1.15x, continuity 1.00-1.12x;
+    dam break at 45k particles, four runs): momentum 1.02-1.16x, continuity 0.99-1.12x;
     ``arcp``, ``nsz``, ``nnan`` and ``ninf`` beside it add nothing measurable. A new set each
     call: numba takes a set only."""
     return {"contract"}
