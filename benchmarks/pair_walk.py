@@ -36,7 +36,7 @@ from numba import njit, prange
 from sph_mpi.case import load_case
 from sph_mpi.driver import Simulation
 from sph_mpi.fields import FLUID
-from sph_mpi.neighbours import GatherList, _transpose
+from sph_mpi.neighbours import gather_view
 from sph_mpi.physics import wcsph
 
 FLAGS = {"without fast-math": False, "fastmath contract arcp": {"contract", "arcp"},
@@ -97,14 +97,7 @@ def gather_continuity_own_pair(x, v, m, vol, rho, kind, mat, code, fac_h, inv_h,
         drho[i] = s
 
 
-def gather_view(order, start, nbr, n_owned) -> GatherList:
-    fstart = np.empty(n_owned + 1, np.int64)
-    fnbr = np.empty(n_owned + 2 * nbr.shape[0], nbr.dtype)
-    _transpose(order, start, nbr, n_owned, fstart, fnbr)
-    return GatherList(fstart, fnbr[: fstart[-1]])
-
-
-def best(f, rounds):
+def timings(f, rounds):
     times = []
     for _ in range(rounds):
         t = time.perf_counter()
@@ -146,7 +139,7 @@ def main(argv=None):
     t0 = time.perf_counter()
     pruned = gather_view(nl.order, nl.start, nl.nbr, nl.n_owned)
     transpose = [time.perf_counter() - t0]
-    transpose += best(lambda: gather_view(nl.order, nl.start, nl.nbr, nl.n_owned), 5)
+    transpose += timings(lambda: gather_view(nl.order, nl.start, nl.nbr, nl.n_owned), 5)
     candidates = gather_view(nl.order, nl.cand_start, nl.cand, nl.n_owned)
     drho = np.zeros(n)
     for label, view in (("gather, branch-free, pruned list", pruned),
@@ -171,7 +164,7 @@ def main(argv=None):
     times = {k: [] for k in forms}
     for _ in range(a.rounds):
         for k, (f, _) in forms.items():
-            times[k] += best(f, 1)
+            times[k] += timings(f, 1)
 
     print(f"dam_break_2d resolution {a.resolution} at t = {sim.t:.3f} s: {sum(sim.counts.values())} particles, "
           f"{pairs} pairs in the list, {nl.cand.shape[0]} candidates, {nl.builds} searches in "

@@ -412,12 +412,18 @@ class NeighbourList:
         """The gather view (built once per list, for the kernels that need every neighbour of
         a row in one place: per-particle iterations, the operators of :mod:`sph_mpi.operators`)."""
         if self._full is None:
-            fstart = np.empty(self.n_owned + 1, np.int64)
-            # each owned row: itself plus its partners; a pair with two owned rows counts twice
-            fnbr = np.empty(self.n_owned + 2 * self.pairs, ROW)
-            _transpose(self.order, self.start, self.nbr, self.n_owned, fstart, fnbr)
-            self._full = GatherList(fstart, fnbr[: fstart[-1]])
+            self._full = gather_view(self.order, self.start, self.nbr, self.n_owned)
         return self._full
+
+
+def gather_view(order, start, nbr, n_owned: int) -> GatherList:
+    """The gather view of a half list (``order``, ``start``, ``nbr`` as in NeighbourList) for its
+    first ``n_owned`` rows: :meth:`NeighbourList.full` of the list, or of its candidates."""
+    fstart = np.empty(n_owned + 1, np.int64)
+    # each owned row: itself plus its partners; a pair with two owned rows counts twice
+    fnbr = np.empty(n_owned + 2 * nbr.shape[0], nbr.dtype)
+    _transpose(order, start, nbr, n_owned, fstart, fnbr)
+    return GatherList(fstart, fnbr[: fstart[-1]])
 
 
 def _offsets(buf, n: int, pairs_room: int):
