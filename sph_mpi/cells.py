@@ -58,6 +58,13 @@ class CellGrid:
         self.stencil = stencil_offsets(self.shape)
         self.span = 2 * REACH + 1  # cells in each contiguous run along the last axis
 
+    def pairs_guess(self) -> int:
+        """Room for a first search's pairs: half the rows per occupied cell times the cells of a
+        ball of REACH cells, and a quarter more (it grows by a fifth when short)."""
+        n = self.rows.shape[0]
+        occupied = max(int(np.count_nonzero(np.diff(self.cell_start))), 1)
+        ball = {1: 2.0 * REACH, 2: np.pi * REACH**2, 3: 4.0 / 3.0 * np.pi * REACH**3}[self.dim]
+        return int(1.25 * 0.5 * n / occupied * ball * n) + 4096
 
     @property
     def nbytes(self) -> int:

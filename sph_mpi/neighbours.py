@@ -1,8 +1,9 @@
-"""Neighbour search: a half neighbour list in canonical order, over the cells of :mod:`sph_mpi.cells`.
+"""Neighbour search: a half neighbour list in canonical order, over the cells of :mod:`sph_mpi.cells`
+(one radius) or the tree of :mod:`sph_mpi.key_tree` (a radius per row).
 
 Canonical order (DESIGN.md section 4): cells in lexicographic order of their global
-coordinates, the rows inside a cell by global id. It depends on positions and ids only, never
-on which rank holds which particle or in which row.
+coordinates, the rows inside a cell by global id (the tree: rows by Morton key, then id). It
+depends on positions and ids only, never on which rank holds which particle or in which row.
 
 The list is a *half* list: each pair within reach is stored once, in the row of whichever of
 the two comes first in canonical order, and a row's partners are listed in canonical order. A
@@ -19,7 +20,8 @@ from __future__ import annotations
 import numpy as np
 from numba import get_num_threads, njit, prange
 
-from .cells import _INT32_MAX, REACH, ROW, CellGrid
+from .cells import _INT32_MAX, ROW, CellGrid
+from .key_tree import KeyTree, half_tree_pairs
 from .scratch import Scratch
 from .specialise import by_dimension
 
@@ -85,46 +87,6 @@ def _half_fixed_body(xs, dim, cell_start, rows, stencil, span, flag, radius, sta
     return k
 
 
-@njit(inline="always")
-def _half_variable_body(xs, dim, h, kappa, cell_start, rows, stencil, span, flag, start, nbr):
-    """As _half_fixed_body, with the symmetric radius kappa max(h_i, h_j) of each pair."""
-    cap = nbr.shape[0]
-    n = rows.shape[0]
-    mid = stencil.shape[0] // 2
-    k = 0
-    start[0] = 0
-    ci = 0
-    parked = cell_start[cell_start.shape[0] - 2]  # slots from here on hold parked rows
-    for q in range(n):
-        if q >= parked:  # inert and out of every active row's reach: no pairs
-            start[q + 1] = k
-            continue
-        i = rows[q]
-        while cell_start[ci + 1] <= q:
-            ci += 1
-        fi = flag[q]
-        hi = h[i]
-        for s in range(mid, stencil.shape[0]):
-            c = ci + stencil[s]
-            a, b = cell_start[c], cell_start[c + span]
-            if s == mid:
-                a = q + 1
-            if k + (b - a) > cap:
-                return -1
-            for jj in range(np.uint64(a), np.uint64(b)):
-                j = rows[jj]
-                r2 = 0.0
-                for d in range(dim):
-                    dx = xs[q, d] - xs[jj, d]
-                    r2 += dx * dx
-                hij = hi if hi > h[j] else h[j]
-                rad = kappa * hij
-                nbr[k] = j  # branch-free, as in the fixed-radius search
-                k += (r2 < rad * rad) & ((fi | flag[jj]) == _KEEP)
-        start[q + 1] = k
-    return k
-
-
 def _fixed_variant(dim):
     @njit(cache=True)
     def half_fixed_d(xs, cell_start, rows, stencil, span, flag, radius, start, nbr):
@@ -132,15 +94,7 @@ def _fixed_variant(dim):
     return half_fixed_d
 
 
-def _variable_variant(dim):
-    @njit(cache=True)
-    def half_variable_d(xs, h, kappa, cell_start, rows, stencil, span, flag, start, nbr):
-        return _half_variable_body(xs, dim, h, kappa, cell_start, rows, stencil, span, flag, start, nbr)
-    return half_variable_d
-
-
 _half_fixed = by_dimension(_half_fixed_body, _fixed_variant, 1)
-_half_variable = by_dimension(_half_variable_body, _variable_variant, 1)
 
 
 @njit(inline="always")
@@ -302,6 +256,7 @@ class NeighbourList:
         self._start = self._search_start  # without a skin the list is the search's own
         self._buf = self._search_buf
         self._flag = np.zeros(0, np.int8)
+        self._tree_work = np.zeros(0, ROW)  # the key tree's intermediate lists, kept like the pairs
         self.start = self._start[:1]
         self.nbr = self._buf[:0]
         self.cand_start, self.cand = self.start, self.nbr
@@ -313,10 +268,12 @@ class NeighbourList:
         self.builds = 0  # searches over cells (the prunes between them are not counted)
         self._full = None
 
-    def build(self, grid: CellGrid, x, n_owned: int, radius: float | None = None, h=None, kappa=None,
+    def build(self, grid: CellGrid | KeyTree, x, n_owned: int, radius: float | None = None, h=None, kappa=None,
               inert=None, slabs: int = 1, scratch: Scratch | None = None, skin: float = 0.0):
         """The list of the rows of ``grid`` (positions ``x``); with ``skin`` > 0 (a fixed
-        ``radius`` only) the candidates within radius (1 + skin) too, for :meth:`prune`.
+        ``radius`` only) the candidates within radius (1 + skin) too, for :meth:`prune`. A fixed
+        radius searches a :class:`~sph_mpi.cells.CellGrid`, per-row radii (``h``, ``kappa``) a
+        :class:`~sph_mpi.key_tree.KeyTree`.
 
         The search reads the positions in canonical order, sequentially rather than through the
         row indirection, from a copy in slot 0 of ``scratch`` (a Scratch of its own if none is
@@ -326,6 +283,8 @@ class NeighbourList:
         owned ones)."""
         if skin and h is not None:
             raise ValueError("a neighbour list kept over steps needs one fixed radius")
+        if (h is None) != isinstance(grid, CellGrid):
+            raise TypeError("a fixed radius searches a CellGrid, per-row radii a KeyTree")
         n = grid.rows.shape[0]
         xs = (scratch or Scratch()).rows(0, n, x.shape[1])
         np.take(x[:n], grid.rows, axis=0, out=xs)
@@ -351,18 +310,22 @@ class NeighbourList:
     def _search(self, grid, xs, n, flag, radius, h, kappa):
         """The half list of the cells' search into the search buffers: (offsets, pairs)."""
         if self._search_buf.shape[0] == 0:
-            self._search_buf = np.empty(_first_guess(grid, n), ROW)
+            self._search_buf = np.empty(grid.pairs_guess(), ROW)
         elif self._search_buf.shape[0] > 1.3 * self.cand.shape[0] + 8192:  # shrink to the pairs and a margin
             self._search_buf = np.empty(int(1.05 * self.cand.shape[0]) + 4096, ROW)
         dim = xs.shape[1]
+        if h is not None:  # each row's reach in slot order, read beside its position
+            slot_radius = float(kappa) * h[grid.rows]
         while True:
             self._search_start = start = _offsets(self._search_start, n, self._search_buf.shape[0])
             if h is None:
                 k = _half_fixed(xs, dim, grid.cell_start, grid.rows, grid.stencil,
                                 grid.span, flag, radius, start, self._search_buf)
             else:
-                k = _half_variable(xs, dim, h, float(kappa), grid.cell_start, grid.rows,
-                                   grid.stencil, grid.span, flag, start, self._search_buf)
+                if self._tree_work.shape[0] < 4 * self._search_buf.shape[0]:
+                    self._tree_work = np.empty(4 * self._search_buf.shape[0], ROW)
+                k = half_tree_pairs(xs, dim, slot_radius, flag, grid.rows, grid.first, grid.last, grid.first_leaf,
+                                    _KEEP, start, self._search_buf, self._tree_work)
             if k >= 0:
                 # (the branch-free search stores every candidate of a stencil range before
                 # deciding, so the buffer keeps room for one such range beyond the pairs)
@@ -403,7 +366,7 @@ class NeighbourList:
     @property
     def nbytes(self) -> int:
         """Bytes held by the buffers of the search and the list, and the row flags (not the grid's order)."""
-        held = self._search_buf.nbytes + self._search_start.nbytes + self._flag.nbytes
+        held = self._search_buf.nbytes + self._search_start.nbytes + self._flag.nbytes + self._tree_work.nbytes
         if self._buf is not self._search_buf:
             held += self._buf.nbytes + self._start.nbytes
         return held
@@ -434,14 +397,6 @@ def _offsets(buf, n: int, pairs_room: int):
     if buf is None or buf.shape[0] < n + 1 or buf.dtype != dtype:
         return np.empty(n + 1 + n // 32, dtype)
     return buf
-
-
-def _first_guess(grid: CellGrid, n: int) -> int:
-    """Room for the first search's pairs: half the rows per occupied cell times the cells of a
-    ball of REACH cells, and a quarter more (it grows by a fifth when short)."""
-    occupied = max(int(np.count_nonzero(np.diff(grid.cell_start))), 1)
-    ball = {1: 2.0 * REACH, 2: np.pi * REACH**2, 3: 4.0 / 3.0 * np.pi * REACH**3}[grid.dim]
-    return int(1.25 * 0.5 * n / occupied * ball * n) + 4096
 
 
 def brute_force_neighbours(x, n_query, radius):

@@ -17,7 +17,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from .cells import CellGrid
 from .errors import CaseError
+from .key_tree import KeyTree
 
 WIDEN = 1.25       # factor on h_reach after a density stage found it too short
 H_REACH_MIN = 1.2  # the reach every run starts from and eases back to
@@ -34,6 +36,10 @@ class FixedReach:
 
     def radius(self, st, global_max, domain) -> float:
         return self.r
+
+    def index(self, domain, radius: float, x, ids, reuse, inert):
+        """What the search walks: cells of the radius (with the skin), lending ``reuse``'s arrays."""
+        return CellGrid(domain.lo, radius, x, ids, reuse=reuse if isinstance(reuse, CellGrid) else None, inert=inert)
 
     def build(self, nl, grid, st, inert, slabs, scratch, stages, skin: float, at: str = "x") -> None:
         """The list of the rows searched at the positions ``at``, pruned at ``x`` (a restart
@@ -93,6 +99,11 @@ class SmoothingLengthReach:
         except ValueError as exc:
             raise CaseError(f"smoothing lengths grew too large for the periodic box: {exc}") from None
         return radius
+
+    def index(self, domain, radius: float, x, ids, reuse, inert):
+        """What the search walks: the key tree (h spans orders of magnitude in a collapse, and
+        cells as large as the largest radius would hold a dense core's rows by the thousand)."""
+        return KeyTree(domain.lo, domain.hi, radius, x, ids)
 
     def build(self, nl, grid, st, inert, slabs, scratch, stages, skin: float, at: str = "x") -> None:
         reach = self.h_reach * st["h"]  # (no skin: h changes every step, and the list with it)

@@ -28,7 +28,7 @@ from .exchange_check import ExchangeCheck
 from .fields import ACCRETED
 from .halo_keeper import HALO_SKIN, HaloKeeper
 from .integrator import kick_scalar, kick_vector
-from .cells import CellGrid, cell_order
+from .cells import cell_order
 from .neighbours import NeighbourList
 from .stages import StepData
 from .scratch import Scratch
@@ -137,8 +137,7 @@ class Stepper:
             elif sch.reach.kept_fields:
                 st.owned("x_searched")[:] = st.owned("x")
             inert = None if sch.inert_kind is None else st["kind"] == sch.inert_kind
-            self.grid = CellGrid(self.domain.lo, radius * (1.0 + self._skin), st[at], st["id"],
-                                 reuse=self.grid, inert=inert)
+            self.grid = sch.reach.index(self.domain, radius * (1.0 + self._skin), st[at], st["id"], self.grid, inert)
             # one slab of the pair sums per thread
             sch.reach.build(self.nl, self.grid, st, inert, numba.get_num_threads(), self.scratch, sch.stages,
                             self._skin, at)

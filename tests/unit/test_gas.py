@@ -5,7 +5,7 @@ import pytest
 from lattice import lattice
 
 from sph_mpi.kernels import get_kernel
-from sph_mpi.cells import CellGrid
+from sph_mpi.key_tree import KeyTree
 from sph_mpi.neighbours import NeighbourList
 from sph_mpi.physics import gas
 from sph_mpi.reference.riemann import riemann, star_state
@@ -30,7 +30,8 @@ def _cloud(dim, n, jitter, seed=0):
 
 
 def _neighbours(x, h, kernel, reach=1.2, n=None):
-    grid = CellGrid(np.full(x.shape[1], -1.0), kernel.kappa * reach * h.max(), x, np.arange(len(x)))
+    grid = KeyTree(np.full(x.shape[1], -1.0), np.full(x.shape[1], 2.0), kernel.kappa * reach * h.max(), x,
+                   np.arange(len(x)))
     return NeighbourList().build(grid, x, len(x) if n is None else n, h=reach * h, kappa=kernel.kappa)
 
 

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from sph_mpi.cells import REACH, CellGrid, cell_order
+from sph_mpi.key_tree import KeyTree
 from sph_mpi.neighbours import NeighbourList, brute_force_neighbours
 
 
@@ -65,7 +66,7 @@ def test_variable_radius_uses_the_larger_h_of_a_pair():
     x = rng.random((500, 3))
     h = 0.03 + 0.05 * rng.random(500)
     kappa = 2.0
-    grid = CellGrid(np.zeros(3), kappa * h.max(), x, np.arange(500, dtype=np.int64))
+    grid = KeyTree(np.zeros(3), np.ones(3), kappa * h.max(), x, np.arange(500, dtype=np.int64))
     nl = NeighbourList().build(grid, x, 500, h=h, kappa=kappa).full()
     for i in range(0, 500, 7):
         r = np.linalg.norm(x - x[i], axis=1)
