@@ -2,12 +2,15 @@
 
     .venv/bin/python benchmarks/throughput.py [--case dam_break_2d] [--resolution 142]
         [--steps 100] [--repeats 3] [--set KEY=VALUE ...] [--json FILE]
+        [--after T | --restart CHECKPOINT] [--warmup N]
     mpirun -n 2 .venv/bin/python benchmarks/throughput.py ...     (per-rank figures, summed)
 
 Each repeat runs ``--steps`` steps on an already flowing state (a warm-up run first settles
 the flow and loads numba's cache, so compilation never counts), timed per stage. ``--after T``
 first runs the flow to simulated time T: a neighbour list kept over steps is searched more often
-where the flow is fast (a dam break's surge), and each row reports its searches per step. The best
+where the flow is fast (a dam break's surge), and each row reports its searches per step.
+``--restart CHECKPOINT`` (with ``--case`` the run's own case.yaml) measures from a run's checkpoint
+instead: a late state (a collapse's dense core) that would take an hour to reach. The best
 repeat is reported: on a shared machine the minimum is the figure least disturbed by others.
 Not a test: nothing here asserts on time.
 """
@@ -33,12 +36,17 @@ def _searches(sim) -> int:
     return getattr(sim.stepper.nl, "builds", -1)
 
 
-def measure(case_name, resolution, steps, repeats, sets, warmup=300, threads=1, comm=MPI.COMM_WORLD, after=0.0):
+def measure(case_name, resolution, steps, repeats, sets, warmup=300, threads=1, comm=MPI.COMM_WORLD, after=0.0,
+            restart=None):
     numba.set_num_threads(threads)
-    case = load_case(case_name, [f"resolution={resolution}", "output.every=null", *sets])
+    case = load_case(case_name, ([] if restart else [f"resolution={resolution}"]) + ["output.every=null", *sets])
+    resolution = case["resolution"]
     sim = Simulation(case, comm, None)
     t0 = time.perf_counter()
-    sim.initialise()
+    if restart:
+        sim.restore(restart)
+    else:
+        sim.initialise()
     setup = time.perf_counter() - t0
     while sim.t < after:
         sim.run(max_steps=100)
@@ -108,11 +116,13 @@ def main(argv=None):
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--after", type=float, default=0.0, help="run the flow to this simulated time first (s)")
+    p.add_argument("--restart", metavar="CHECKPOINT", help="start from this checkpoint of a run of --case")
+    p.add_argument("--warmup", type=int, default=300, help="steps run before the measured ones")
     p.add_argument("--set", action="append", default=[])
     p.add_argument("--json", help="also write the result here")
     a = p.parse_args(argv)
     if a.resolutions:
-        rows = [measure(a.case, int(res), a.steps, a.repeats, a.set, threads=a.threads, after=a.after)
+        rows = [measure(a.case, int(res), a.steps, a.repeats, a.set, a.warmup, a.threads, after=a.after)
                 for res in a.resolutions.split(",")]
         if MPI.COMM_WORLD.rank == 0:
             print(sweep_table(rows))
@@ -120,7 +130,7 @@ def main(argv=None):
                 with open(a.json, "w") as f:
                     json.dump(rows, f, indent=2)
         return 0
-    r = measure(a.case, a.resolution, a.steps, a.repeats, a.set, threads=a.threads, after=a.after)
+    r = measure(a.case, a.resolution, a.steps, a.repeats, a.set, a.warmup, a.threads, after=a.after, restart=a.restart)
     if MPI.COMM_WORLD.rank == 0:
         print(report(r))
         if a.json:
