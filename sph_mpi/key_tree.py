@@ -112,6 +112,20 @@ def _node_boxes(xs, radius, flag, first, last, first_leaf):
 
 
 @njit(inline="always")
+def _gap2(lo, hi, k, a_lo, a_hi, a, dim):
+    """The squared distance between node k's box and the box [a_lo[a], a_hi[a]] (a point when both
+    are one row of positions), summed term by term as a pair's distance is."""
+    d2 = 0.0
+    for d in range(dim):
+        below = lo[k, d] - a_hi[a, d]
+        above = a_lo[a, d] - hi[k, d]
+        e = below if below > above else above
+        if e > 0.0:
+            d2 += e * e
+    return d2
+
+
+@njit(inline="always")
 def _half_tree_body(xs, dim, radius, flag, rows, first, last, first_leaf, keep, start, nbr, work):
     """The half list of rows in canonical slots (``xs``, ``radius``, ``flag`` in slot order): for
     each slot q its partners p > q with |x_q - x_p| < max(radius_q, radius_p) and
@@ -128,10 +142,14 @@ def _half_tree_body(xs, dim, radius, flag, rows, first, last, first_leaf, keep, 
     and merge with p's own in canonical order. Distances are computed the same way from either
     side (the square of a negated difference is the same number), so every pair is kept once.
 
-    A node is skipped when it holds no other slot able to pass the flag test, or when the box
-    distance from x_q is at least radius_q; the box distance is rounded like a pair's, term by
-    term, and rounding is monotone, so it never exceeds the distance of a pair inside."""
-    n, dim = xs.shape
+    The rows of one leaf share one walk of the tree: it lists the leaves within the largest of
+    their radii of the leaf's box, in canonical order, and each row then tests those leaves' boxes
+    against its own radius before their rows. A node is skipped when no pair of it can pass the
+    flag test, or when its box's distance is at least the radius; a box distance is rounded like
+    a pair's, term by term, and rounding is monotone, so it never exceeds the distance of a pair
+    inside: a skip never loses a pair.
+    """
+    n = xs.shape[0]
     lo, hi, rmax, fl = _node_boxes(xs, radius, flag, first, last, first_leaf)
     cap = nbr.shape[0]
     own = work[:cap]                     # each slot's later partners within its radius
@@ -156,14 +174,7 @@ def _half_tree_body(xs, dim, radius, flag, rows, first, last, first_leaf, keep, 
             top -= 1
             if (fg | fl[k]) & keep != keep:
                 continue
-            d2 = 0.0
-            for d in range(dim):
-                below = lo[k, d] - hi[g, d]
-                above = lo[g, d] - hi[k, d]
-                e = below if below > above else above
-                if e > 0.0:
-                    d2 += e * e
-            if d2 >= rg2:
+            if _gap2(lo, hi, k, lo, hi, g, dim) >= rg2:
                 continue
             if k < first_leaf:
                 stack[top + 1] = 2 * k + 2  # the right child waits below the left one
@@ -179,14 +190,7 @@ def _half_tree_body(xs, dim, radius, flag, rows, first, last, first_leaf, keep, 
                 k = near[c]
                 if (fq | fl[k]) != keep:
                     continue
-                d2 = 0.0
-                for d in range(dim):
-                    below = lo[k, d] - xs[q, d]
-                    above = xs[q, d] - hi[k, d]
-                    e = below if below > above else above
-                    if e > 0.0:
-                        d2 += e * e
-                if d2 >= rq2:
+                if _gap2(lo, hi, k, xs, xs, q, dim) >= rq2:
                     continue
                 if m + (last[k] - first[k]) > cap or h + (last[k] - first[k]) > cap:
                     return -1  # too small: the caller retries with more room
