@@ -130,16 +130,18 @@ def _half_tree_body(xs, dim, radius, flag, rows, first, last, first_leaf, keep, 
     """The half list of rows in canonical slots (``xs``, ``radius``, ``flag`` in slot order): for
     each slot q its partners p > q with |x_q - x_p| < max(radius_q, radius_p) and
     (flag_q | flag_p) == ``keep``, as rows in canonical order, into start[0:n+1] and nbr; returns
-    the number of pairs, or -1 if nbr is too short. ``work`` (4 times nbr's length) holds the
-    intermediate lists: the caller keeps it from search to search, as it keeps nbr (first writes
-    to fresh memory cost more than the search on a virtual machine).
+    the number of pairs, -1 if nbr is too short, -2 if ``work`` is. ``work`` (three slots a handed
+    pair, below) holds them while they are sorted: the caller keeps it from search to search, as
+    it keeps nbr (first writes to fresh memory cost more than the search on a virtual machine).
 
     Each slot gathers only within its own radius, so the tree prunes by the query's radius alone
     (a node holding one large radius would otherwise be opened by every query it reaches). A pair
     is within the larger radius when it is within either: slot q keeps the later partners it
     gathers, and hands an earlier one p the pair when p's own radius falls short of it (p's gather
     missed it). The handed pairs arrive in increasing q, are sorted by p (a stable counting sort),
-    and merge with p's own in canonical order. Distances are computed the same way from either
+    and merge with p's own in canonical order, in place: each slot's own partners are gathered
+    into nbr, and the merge walks the slots from the last, each list from its end, writing
+    nowhere it has still to read. Distances are computed the same way from either
     side (the square of a negated difference is the same number), so every pair is kept once.
 
     The rows of one leaf share one walk of the tree: it lists the leaves within the largest of
@@ -152,10 +154,11 @@ def _half_tree_body(xs, dim, radius, flag, rows, first, last, first_leaf, keep, 
     n = xs.shape[0]
     lo, hi, rmax, fl = _node_boxes(xs, radius, flag, first, last, first_leaf)
     cap = nbr.shape[0]
-    own = work[:cap]                     # each slot's later partners within its radius
-    handed_p = work[cap:2 * cap]         # (p, q): the pair for slot p that only q's radius reaches
-    handed_q = work[2 * cap:3 * cap]
-    incoming = work[3 * cap:4 * cap]     # the handed pairs sorted by p
+    own = nbr                            # each slot's later partners within its radius, as slots
+    room = work.shape[0] // 3
+    handed_p = work[:room]               # (p, q): the pair for slot p that only q's radius reaches
+    handed_q = work[room:2 * room]
+    incoming = work[2 * room:3 * room]   # the handed pairs sorted by p
     own_start = np.empty(n + 1, np.int64)
     stack = np.empty(64, np.int64)       # the depth is log2(n / LEAF): 64 levels is 2^64 rows
     near = np.empty(first.shape[0] - first_leaf, np.int64)  # the leaves a leaf's rows may reach
@@ -192,8 +195,10 @@ def _half_tree_body(xs, dim, radius, flag, rows, first, last, first_leaf, keep, 
                     continue
                 if _gap2(lo, hi, k, xs, xs, q, dim) >= rq2:
                     continue
-                if m + (last[k] - first[k]) > cap or h + (last[k] - first[k]) > cap:
+                if m + (last[k] - first[k]) > cap:
                     return -1  # too small: the caller retries with more room
+                if h + (last[k] - first[k]) > room:
+                    return -2
                 for p in range(first[k], last[k]):
                     r2 = 0.0
                     for d in range(dim):
@@ -218,22 +223,22 @@ def _half_tree_body(xs, dim, radius, flag, rows, first, last, first_leaf, keep, 
     for t in range(h):
         incoming[fill[handed_p[t]]] = handed_q[t]
         fill[handed_p[t]] += 1
-    # each slot's list: its own and its handed partners, merged in canonical order
-    k = 0
-    start[0] = 0
-    for q in range(n):
-        a, a_end = own_start[q], own_start[q + 1]
-        b, b_end = in_start[q], in_start[q + 1]
-        while a < a_end or b < b_end:
-            if b == b_end or (a < a_end and own[a] < incoming[b]):
-                nbr[k] = rows[own[a]]
-                a += 1
+    # each slot's list: its own and its handed partners, merged in canonical order from the back
+    start[n] = m + h
+    for q in range(n - 1, -1, -1):
+        a, a_first = own_start[q + 1] - 1, own_start[q]
+        b, b_first = in_start[q + 1] - 1, in_start[q]
+        w = a + in_start[q + 1]  # (w - a = the handed pairs still to place, from this slot and before)
+        while a >= a_first or b >= b_first:
+            if b < b_first or (a >= a_first and own[a] > incoming[b]):
+                nbr[w] = rows[own[a]]
+                a -= 1
             else:
-                nbr[k] = rows[incoming[b]]
-                b += 1
-            k += 1
-        start[q + 1] = k
-    return k
+                nbr[w] = rows[incoming[b]]
+                b -= 1
+            w -= 1
+        start[q] = a_first + b_first
+    return m + h
 
 
 def _tree_variant(dim):

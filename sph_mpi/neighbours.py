@@ -256,7 +256,7 @@ class NeighbourList:
         self._start = self._search_start  # without a skin the list is the search's own
         self._buf = self._search_buf
         self._flag = np.zeros(0, np.int8)
-        self._tree_work = np.zeros(0, ROW)  # the key tree's intermediate lists, kept like the pairs
+        self._tree_work = np.zeros(0, ROW)  # the key tree's pairs handed between rows, kept like the pairs
         self.start = self._start[:1]
         self.nbr = self._buf[:0]
         self.cand_start, self.cand = self.start, self.nbr
@@ -322,14 +322,17 @@ class NeighbourList:
                 k = _half_fixed(xs, dim, grid.cell_start, grid.rows, grid.stencil,
                                 grid.span, flag, radius, start, self._search_buf)
             else:
-                if self._tree_work.shape[0] < 4 * self._search_buf.shape[0]:
-                    self._tree_work = np.empty(4 * self._search_buf.shape[0], ROW)
+                if self._tree_work.shape[0] == 0:  # a first guess: a quarter of the pairs handed
+                    self._tree_work = np.empty(3 * (self._search_buf.shape[0] // 4), ROW)
                 k = half_tree_pairs(xs, dim, slot_radius, flag, grid.rows, grid.first, grid.last, grid.first_leaf,
                                     _KEEP, start, self._search_buf, self._tree_work)
             if k >= 0:
                 # (the branch-free search stores every candidate of a stencil range before
                 # deciding, so the buffer keeps room for one such range beyond the pairs)
                 return start[: n + 1], k
+            if k == -2:  # the tree's pairs handed between rows: three slots each, grown apart from the list
+                self._tree_work = np.empty(3 * (int(1.5 * self._tree_work.shape[0] // 3) + 4096), ROW)
+                continue
             self._search_buf = np.empty(int(1.2 * self._search_buf.shape[0]) + 4096, ROW)
 
     def prune(self, x, chunks: int | None = None) -> None:
