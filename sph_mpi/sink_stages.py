@@ -125,7 +125,7 @@ class Sinks(Stage):
                 continue
             e_grav, e_kin, e_th, e_rot = group_energies(
                 np.ascontiguousarray(ev["x"][group]), np.ascontiguousarray(ev["v"][group]), ev["m"][group],
-                ev["u"][group], ev["h"][group], self.G, sf.kappa, sf.bounds, sf.field, sf.potential)
+                ev["u"][group], ev["h"][group], self.G, sf.kappa, sf.bounds, sf.potential)
             alpha, beta = e_th / abs(e_grav), e_rot / abs(e_grav)
             if alpha <= 0.5 and alpha + beta <= 1.0 and e_kin + e_th + e_grav < 0.0:
                 return [(int(gas[c]), group[group != gas[c]])]

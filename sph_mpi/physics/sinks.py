@@ -32,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from .softening import field_over_r, pair_field, potential
+from .softening import field_over_r, pair_potential, potential
 
 
 @njit(inline="always")
@@ -104,7 +104,7 @@ def accretion_targets(xs, vs, ms, xg, vg, G, r_acc, target):
 
 
 @njit(cache=True)
-def group_energies(x, v, m, u, h, G, kappa, bounds, field, psi):
+def group_energies(x, v, m, u, h, G, kappa, bounds, psi):
     """(E_grav, E_kin, E_th, E_rot) of a group of gas particles, in their order: the softened
     self-energy over pairs (Price & Monaghan's symmetrised potential), the kinetic energy about
     the centre of mass and its rotational part, sum m |w x r|^2 / (2 |r|^2)."""
@@ -124,7 +124,7 @@ def group_energies(x, v, m, u, h, G, kappa, bounds, field, psi):
     for i in range(n):
         for j in range(i + 1, n):
             dx, dy, dz = x[i, 0] - x[j, 0], x[i, 1] - x[j, 1], x[i, 2] - x[j, 2]
-            _f, ph = pair_field(np.sqrt(dx * dx + dy * dy + dz * dz), h[i], h[j], kappa, bounds, field, psi)
+            ph = pair_potential(np.sqrt(dx * dx + dy * dy + dz * dz), h[i], h[j], kappa, bounds, psi)
             e_grav += G * m[i] * m[j] * ph
         rx, ry, rz = x[i, 0] - c[0], x[i, 1] - c[1], x[i, 2] - c[2]
         wx, wy, wz = v[i, 0] - w[0], v[i, 1] - w[1], v[i, 2] - w[2]

@@ -187,7 +187,16 @@ def pair_field(r, hi, hj, kappa, bounds, field, psi):
         ir = 1.0 / r
         return ir * ir * ir, -ir
     return (0.5 * (field_over_r(r, hi, kappa, bounds, field) + field_over_r(r, hj, kappa, bounds, field)),
-            0.5 * (potential(r, hi, kappa, bounds, psi) + potential(r, hj, kappa, bounds, psi)))
+            pair_potential(r, hi, hj, kappa, bounds, psi))
+
+
+@njit(cache=True, inline="always")
+def pair_potential(r, hi, hj, kappa, bounds, psi):
+    """The potential per unit mass of :func:`pair_field` alone, the same number: for the sums that
+    need no field (a sink candidate's self-energy), half the table lookups."""
+    if r >= kappa * max(hi, hj):
+        return -(1.0 / r)
+    return 0.5 * (potential(r, hi, kappa, bounds, psi) + potential(r, hj, kappa, bounds, psi))
 
 
 @njit(cache=True, parallel=True)

@@ -10,7 +10,8 @@ from sph_mpi.case import load_case
 from sph_mpi.errors import CaseError
 from sph_mpi.kernels import KERNELS, get_kernel, shape
 from sph_mpi.physics.gravity_tree import GravityTree, direct_field
-from sph_mpi.physics.softening import Softening, field_over_r, potential, potential_h_slope, shape_pieces
+from sph_mpi.physics.softening import (Softening, field_over_r, pair_field, pair_potential, potential, potential_h_slope,
+                                      shape_pieces)
 from sph_mpi.reference.gravity import plummer_potential, plummer_sphere, relative_force_error
 
 
@@ -54,6 +55,15 @@ def test_cubic_spline_softening_is_price_and_monaghans():
             phi = 4 / 3 * q ** 2 - q ** 3 + 3 / 10 * q ** 4 - q ** 5 / 30 - 8 / 5 + 1 / (15 * q)
         assert field_over_r(q, 1.0, s.kappa, s.bounds, s.field) * q == pytest.approx(fp, rel=1e-12)
         assert potential(q, 1.0, s.kappa, s.bounds, s.potential) == pytest.approx(phi, rel=1e-12)
+
+
+def test_a_pair_potential_alone_is_the_pair_fields_to_the_bit():
+    """A sink candidate's self-energy sums pair_potential; the tree's direct sums, pair_field's."""
+    s = Softening.of("cubic_spline")
+    for r in np.linspace(1e-4, 0.3, 97):
+        for hi, hj in ((0.01, 0.01), (0.004, 0.09), (0.05, 0.002)):
+            assert pair_potential(r, hi, hj, s.kappa, s.bounds, s.potential) == \
+                pair_field(r, hi, hj, s.kappa, s.bounds, s.field, s.potential)[1]
 
 
 def _plummer(n, seed=3, h=0.05):

@@ -76,7 +76,7 @@ def test_group_energies_of_a_rotating_ball():
     v = np.cross([0, 0, omega], x)
     s = Softening.of("cubic_spline")
     e_grav, e_kin, e_th, e_rot = group_energies(x, v, m, np.full(len(x), 2.0), np.full(len(x), 1e-3), 1.0,
-                                                s.kappa, s.bounds, s.field, s.potential)
+                                                s.kappa, s.bounds, s.potential)
     assert e_grav == pytest.approx(-0.6, rel=0.03)
     assert e_kin == pytest.approx(e_rot, rel=1e-12) and e_th == pytest.approx(2.0)
     assert e_kin == pytest.approx(0.5 * 0.4 * omega ** 2, rel=0.05)  # I = 2/5 M R^2
