@@ -5,8 +5,9 @@ A cell grid's cells are as large as the largest radius, so where a collapsing cl
 300 times denser than its envelope (h 0.0015 against 0.46 in ``boss_bodenheimer_3d``), the core's
 few cells hold thousands of rows each and the search over them is quadratic: 1.4 s a step of
 2.8 s at 33.5k particles. Trees are what gravity codes do here (GADGET, Phantom, SWIFT's
-adaptive cells): a node is skipped when the query's box distance to it is beyond both the query's
-radius and the largest radius inside it, so the work follows the pairs, not the cells.
+adaptive cells): each row gathers the rows within its own radius, skipping every node whose box
+lies beyond it, so the work follows the pairs, not the cells; a pair within the larger radius of
+its two rows only is handed by the row that found it to the other (:func:`half_tree_pairs`).
 
 Canonical order (DESIGN.md section 4): the rows sorted by (Morton key, global id), the keys
 quantising a cube fixed by the domain and the global radius, so it depends on positions and ids
