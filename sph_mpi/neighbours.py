@@ -265,7 +265,7 @@ class NeighbourList:
         self.bounds = np.zeros(2, np.int64)
         self.n_owned = 0
         self.radius = 0.0  # the pairs' reach under a kept list (what prune keeps)
-        self.builds = 0  # searches over cells (the prunes between them are not counted)
+        self.builds = 0  # searches over cells or the tree (the prunes between them are not counted)
         self._full = None
 
     def build(self, grid: CellGrid | KeyTree, x, n_owned: int, radius: float | None = None, h=None, kappa=None,
@@ -308,7 +308,7 @@ class NeighbourList:
         return self
 
     def _search(self, grid, xs, n, flag, radius, h, kappa):
-        """The half list of the cells' search into the search buffers: (offsets, pairs)."""
+        """The half list of the search (cells or tree) into the search buffers: (offsets, pairs)."""
         if self._search_buf.shape[0] == 0:
             self._search_buf = np.empty(grid.pairs_guess(), ROW)
         elif self._search_buf.shape[0] > 1.3 * self.cand.shape[0] + 8192:  # shrink to the pairs and a margin
