@@ -39,7 +39,7 @@ class FixedReach:
 
     def index(self, domain, radius: float, x, ids, reuse, inert):
         """What the search walks: cells of the radius (with the skin), lending ``reuse``'s arrays."""
-        return CellGrid(domain.lo, radius, x, ids, reuse=reuse if isinstance(reuse, CellGrid) else None, inert=inert)
+        return CellGrid(domain.lo, radius, x, ids, reuse=reuse, inert=inert)
 
     def build(self, nl, grid, st, inert, slabs, scratch, stages, skin: float, at: str = "x") -> None:
         """The list of the rows searched at the positions ``at``, pruned at ``x`` (a restart
